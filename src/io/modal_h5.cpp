@@ -1,0 +1,208 @@
+// Writing and validated reading of the modal file (schema vibrosweep-modal-1, docs/modal-schema.md).
+#include "io/modal_h5.hpp"
+
+#include "io/h5file.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace vs {
+
+namespace {
+
+// Relative tolerance of the schema's redundancy checks (omega_star, omega1_rad_s, the ends of x).
+constexpr double kRelTol = 1e-9;
+
+// The group of contact state s: "/state0" or "/state1".
+std::string state_group(int s) {
+  return "/state" + std::to_string(s);
+}
+
+// A number for an error message.
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+// Checks of one modal file, each failure an IoError naming the file and the object.
+class Validator {
+public:
+  explicit Validator(const H5Reader& r) : r_(r) {}
+
+  IoError error(const std::string& object, const std::string& what) const {
+    return IoError(r_.path() + ": " + object + ": " + what);
+  }
+
+  double finite_attr(const std::string& name) const {
+    const double v = r_.read_double_attr("/", name);
+    if (!std::isfinite(v))
+      throw error("/", "attribute '" + name + "' is not finite");
+    return v;
+  }
+
+  double positive_attr(const std::string& name) const {
+    const double v = finite_attr(name);
+    if (!(v > 0))
+      throw error("/", "attribute '" + name + "' = " + num(v) + " must be > 0");
+    return v;
+  }
+
+  void finite(const std::string& object, const std::vector<double>& v) const {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]))
+        throw error(object, "value " + std::to_string(i) + " is not finite");
+  }
+
+  std::vector<double> finite_vector(const std::string& object, std::size_t n) const {
+    std::vector<double> v = r_.read_vector<double>(object, n);
+    finite(object, v);
+    return v;
+  }
+
+  // Frequencies: finite, > 0, ascending.
+  std::vector<double> frequencies(const std::string& object, std::size_t n) const {
+    std::vector<double> w = finite_vector(object, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(w[i] > 0))
+        throw error(object, "value " + std::to_string(i) + " = " + num(w[i]) + " must be > 0");
+      if (i > 0 && w[i] < w[i - 1])
+        throw error(object, "not ascending at value " + std::to_string(i) + " (" + num(w[i - 1]) + " then " +
+                                num(w[i]) + ")");
+    }
+    return w;
+  }
+
+  // The sampling grid: at least two finite points, strictly ascending, within [0, L].
+  std::size_t grid(double L) const {
+    const std::vector<double> x = r_.read_vector<double>("/x");
+    finite("/x", x);
+    if (x.size() < 2)
+      throw error("/x", "has " + std::to_string(x.size()) + " points, expected at least 2");
+    for (std::size_t i = 1; i < x.size(); ++i)
+      if (!(x[i] > x[i - 1]))
+        throw error("/x", "not strictly ascending at value " + std::to_string(i));
+    if (x.front() < -kRelTol * L || x.back() > L * (1 + kRelTol))
+      throw error("/x",
+                  "spans [" + num(x.front()) + ", " + num(x.back()) + "], outside [0, L = " + num(L) + "]");
+    return x.size();
+  }
+
+  // One state's modal data; also checks omega_star against omega_rad_s / omega1 and the shapes' grid.
+  StateModal state(int s, std::size_t n, double omega1, std::size_t g) const {
+    const std::string grp = state_group(s);
+    StateModal st;
+    st.omega = frequencies(grp + "/omega_rad_s", n);
+    const std::vector<double> star = finite_vector(grp + "/omega_star", n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::abs(star[i] - st.omega[i] / omega1) > kRelTol * st.omega[i] / omega1)
+        throw error(grp + "/omega_star",
+                    "value " + std::to_string(i) + " = " + num(star[i]) +
+                        " disagrees with omega_rad_s / omega1_rad_s = " + num(st.omega[i] / omega1));
+    st.gamma = finite_vector(grp + "/gamma", n);
+    st.psi = finite_vector(grp + "/psi", n);
+    st.Y = finite_vector(grp + "/Y", n);
+    st.Theta = finite_vector(grp + "/Theta", n);
+    finite(grp + "/shapes", r_.read_matrix<double>(grp + "/shapes", n, g).data);
+    return st;
+  }
+
+private:
+  const H5Reader& r_;
+};
+
+} // namespace
+
+void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
+                    const std::string& params_toml) {
+  if (grid_points < 2)
+    throw std::invalid_argument("write_modal_h5: grid_points = " + std::to_string(grid_points) +
+                                " must be at least 2");
+  const ModalModel m = ms.modal();
+  const auto n = static_cast<std::size_t>(m.modes);
+  const auto g = static_cast<std::size_t>(grid_points);
+
+  H5Writer w(path);
+  w.set_string_attr("/", "schema", kModalSchema);
+  w.set_string_attr("/", "program", "vibrosweep");
+  w.set_string_attr("/", "program_version", VIBROSWEEP_VERSION);
+  w.set_double_attr("/", "omega1_rad_s", m.omega1);
+  w.set_double_attr("/", "k_b", m.k_b);
+  w.set_double_attr("/", "L", m.L);
+  w.set_int_attr("/", "modes", m.modes);
+  w.set_double_attr("/", "contact_k", m.k);
+  w.set_double_attr("/", "contact_c", m.c);
+  w.set_double_attr("/", "contact_d", ms.params.contact_offset());
+  w.set_string_attr("/", "params_toml", params_toml);
+
+  std::vector<double> x(g);
+  for (std::size_t j = 0; j < g; ++j)
+    x[j] = m.L * static_cast<double>(j) / static_cast<double>(g - 1);
+  x.back() = m.L;
+  w.write_vector("/x", x);
+
+  for (int s = 0; s < 2; ++s) {
+    const std::string grp = state_group(s);
+    const StateModal& st = m.state[s];
+    std::vector<double> star(n);
+    for (std::size_t i = 0; i < n; ++i)
+      star[i] = st.omega[i] / m.omega1;
+    w.write_vector(grp + "/omega_rad_s", st.omega);
+    w.write_vector(grp + "/omega_star", star);
+    w.write_vector(grp + "/gamma", st.gamma);
+    w.write_vector(grp + "/psi", st.psi);
+    w.write_vector(grp + "/Y", st.Y);
+    w.write_vector(grp + "/Theta", st.Theta);
+    std::vector<double> shapes(n * g);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < g; ++j)
+        shapes[i * g + j] = ms.displacement(s, static_cast<int>(i), x[j]);
+    w.write_matrix(grp + "/shapes", shapes, n, g);
+  }
+
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> t01 = m.T01;
+  w.write_matrix("/T01", std::span<const double>(t01.data(), static_cast<std::size_t>(t01.size())),
+                 static_cast<std::size_t>(t01.rows()), static_cast<std::size_t>(t01.cols()));
+  w.commit();
+}
+
+ModalModel read_modal_h5(const std::string& path) {
+  const H5Reader r(path);
+  const Validator v(r);
+  const std::string schema = r.read_string_attr("/", "schema");
+  if (schema != kModalSchema)
+    throw v.error("/", "attribute 'schema' is '" + schema + "', expected '" + kModalSchema + "'");
+
+  ModalModel m;
+  const std::int64_t modes = r.read_int_attr("/", "modes");
+  if (modes < 1 || modes > std::numeric_limits<int>::max())
+    throw v.error("/", "attribute 'modes' = " + std::to_string(modes) + " must be at least 1");
+  m.modes = static_cast<int>(modes);
+  m.omega1 = v.positive_attr("omega1_rad_s");
+  m.k_b = v.positive_attr("k_b");
+  m.L = v.positive_attr("L");
+  m.k = v.positive_attr("contact_k");
+  m.c = v.finite_attr("contact_c");
+  v.finite_attr("contact_d");
+
+  const auto n = static_cast<std::size_t>(modes);
+  const std::size_t g = v.grid(m.L);
+  for (int s = 0; s < 2; ++s)
+    m.state[s] = v.state(s, n, m.omega1, g);
+  if (std::abs(m.state[0].omega[0] - m.omega1) > kRelTol * m.omega1)
+    throw v.error("/", "attribute 'omega1_rad_s' = " + num(m.omega1) +
+                           " disagrees with /state0/omega_rad_s[0] = " + num(m.state[0].omega[0]));
+
+  const Array2<double> t01 = r.read_matrix<double>("/T01", n, n);
+  v.finite("/T01", t01.data);
+  m.T01 = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      t01.data.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  return m;
+}
+
+} // namespace vs
