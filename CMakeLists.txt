@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(vibrosweep VERSION 0.1.0 LANGUAGES CXX)
+project(vibrosweep VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,9 +21,15 @@ find_package(Boost REQUIRED)
 
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/model/*.cpp src/io/*.cpp src/sweep/*.cpp kernels/*.cpp)
 add_library(vibrosweep_core STATIC ${CORE_SOURCES})
-target_include_directories(vibrosweep_core PUBLIC src ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(vibrosweep_core PUBLIC Eigen3::Eigen xsimd OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
+# xsimd is header-only; its Debian target drags in an xtl library that is not needed, so take the headers alone.
+get_target_property(XSIMD_INCLUDE_DIRS xsimd INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(vibrosweep_core PUBLIC src ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
+                           ${XSIMD_INCLUDE_DIRS})
+target_link_libraries(vibrosweep_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
                       ${HDF5_C_LIBRARIES})
+# One translation unit per instruction set; kernels/run_lanes.cpp picks among them at run time.
+set_source_files_properties(kernels/arch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(kernels/arch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
 target_compile_definitions(vibrosweep_core PUBLIC VIBROSWEEP_VERSION="${PROJECT_VERSION}")
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)

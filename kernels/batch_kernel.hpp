@@ -1,0 +1,103 @@
+// The propagate-and-check loop over one block of lanes, templated on the value type and the instruction set.
+// Included only by the per-architecture translation units (kernels/arch_*.cpp) and the scalar reference.
+#pragma once
+
+#include "kernels/lane_events.hpp"
+
+#include <xsimd/xsimd.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+namespace vs::kernel {
+
+/// Tag of the scalar reference path: one lane per "batch", plain C++ arithmetic.
+struct ScalarArch {};
+
+/// Loads, stores and arithmetic on W lanes at once (xsimd batch) or on one lane (scalar).
+template <class T, class Arch> struct Vec {
+  using type = xsimd::batch<T, Arch>;
+  static constexpr int width = static_cast<int>(type::size);
+  static type load(const T* p) { return type::load_aligned(p); }
+  static void store(T* p, const type& v) { v.store_aligned(p); }
+  static type fma(const type& a, const type& b, const type& c) { return xsimd::fma(a, b, c); }
+  static bool all_negative(const type& a, const type& b) { return xsimd::all((a < type(T(0))) & (b < type(T(0)))); }
+};
+
+template <class T> struct Vec<T, ScalarArch> {
+  using type = T;
+  static constexpr int width = 1;
+  static T load(const T* p) { return *p; }
+  static void store(T* p, T v) { *p = v; }
+  static T fma(T a, T b, T c) { return a * b + c; }
+  static bool all_negative(T a, T b) { return a < T(0) && b < T(0); }
+};
+
+/// Runs every step of every period for the block's W = Vec::width lanes: a closed-form propagator step
+/// x <- Phi(h) x per mode and state, the gap at the step end, and a cheap test that no crossing is possible
+/// (f at both ends plus the curvature margin below zero); lanes that fail it go to handle_step.
+template <class T, class Arch>
+void run_block(const KernelModel<T>& km, LaneBlock<T>& b, const KernelConfig& cfg, const PhaseTable<T>& ph) {
+  using V = Vec<T, Arch>;
+  using B = typename V::type;
+  constexpr int W = V::width;
+  const int n = km.n, spp = cfg.steps_per_period, periods = cfg.transient + cfg.record;
+  const size_t nw = static_cast<size_t>(n) * W;
+  alignas(64) T f_start[W], f_end[W], margin[W];
+  bool flip = false;
+  for (int m = 0; m < periods; ++m) {
+    for (int l = 0; l < W; ++l) b.refresh_bound(km, l, b.x_read(flip) + l, b.v_read(flip) + l, W);
+    for (int k = 0; k < spp; ++k) {
+      const T* xr = b.x_read(flip);
+      const T* vr = b.v_read(flip);
+      T* xw = b.x_write(flip);
+      T* vw = b.v_write(flip);
+      const T* phi = b.phi_cur.data();
+      const T* psi = b.psi_cur.data();
+      B acc0(T(0)), acc1(T(0));
+      int i = 0;
+      for (; i + 1 < n; i += 2) {
+        for (int u = 0; u < 2; ++u) {
+          const size_t at = static_cast<size_t>(i + u) * W;
+          const B x = V::load(xr + at), v = V::load(vr + at);
+          const B xn = V::fma(V::load(phi + at), x, V::load(phi + nw + at) * v);
+          const B vn = V::fma(V::load(phi + 2 * nw + at), x, V::load(phi + 3 * nw + at) * v);
+          V::store(xw + at, xn);
+          V::store(vw + at, vn);
+          (u == 0 ? acc0 : acc1) = V::fma(V::load(psi + at), xn, u == 0 ? acc0 : acc1);
+        }
+      }
+      for (; i < n; ++i) {
+        const size_t at = static_cast<size_t>(i) * W;
+        const B x = V::load(xr + at), v = V::load(vr + at);
+        const B xn = V::fma(V::load(phi + at), x, V::load(phi + nw + at) * v);
+        const B vn = V::fma(V::load(phi + 2 * nw + at), x, V::load(phi + 3 * nw + at) * v);
+        V::store(xw + at, xn);
+        V::store(vw + at, vn);
+        acc0 = V::fma(V::load(psi + at), xn, acc0);
+      }
+      const B sn(ph.sin[k + 1]), cs(ph.cos[k + 1]);
+      const B g = acc0 + acc1 + V::fma(V::load(b.gs_cur.data()), sn,
+                                       V::fma(V::load(b.gc_cur.data()), cs, V::load(b.g0_cur.data())));
+      const B f = V::load(b.sigma_cur.data()) * g;
+      const B fp = V::load(b.fprev.data());
+      const B mg = V::load(b.margin.data());
+      V::store(b.fprev.data(), f);
+      if (!V::all_negative(f + mg, fp + mg)) {
+        V::store(f_start, fp);
+        V::store(f_end, f);
+        V::store(margin, mg);
+        for (int l = 0; l < W; ++l)
+          if (!(std::max(f_start[l], f_end[l]) + margin[l] < 0)) handle_step(km, b, l, m, k, flip, ph, cfg);
+      }
+      flip = !flip;
+    }
+  }
+  if (flip) { // leave the final state in the A buffers
+    std::swap(b.xa, b.xb);
+    std::swap(b.va, b.vb);
+  }
+}
+
+} // namespace vs::kernel

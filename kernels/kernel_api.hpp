@@ -1,0 +1,76 @@
+// Public interface of the ensemble kernel: lanes in, impacts out.
+#pragma once
+
+#include "model/modal_model.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vs {
+
+/// One lane: an excitation frequency with its own amplitude, damping, clearance and initial state.
+struct LaneSpec {
+  double omega_star = 1; ///< excitation frequency / omega_1
+  double accel = 9.81;   ///< base acceleration amplitude A = e0 omega^2 (m/s^2)
+  double xi0 = 0.01, xi1 = 0.01;
+  double c = 0;          ///< clearance (m); < 0 is a preload
+};
+
+/// Knobs of the kernel that are the same for every lane of a run.
+struct KernelConfig {
+  int transient = 100;             ///< excitation periods run before recording
+  int record = 50;                 ///< excitation periods recorded
+  int steps_per_period = 32;       ///< grid of the propagate-and-check loop (no effect on accuracy)
+  int max_impacts_per_period = 16; ///< recording capacity per lane; beyond it the lane is flagged
+  double safety = 1.0;             ///< factor on the rigorous curvature bound of the event detector (>= 1 is safe)
+  double graze_resolution = 1e-12; ///< penetrations below this fraction of the gap's scale are not contacts
+};
+
+/// One recorded contact (all nondimensional, MODEL.md).
+struct ImpactRecord {
+  double time_star = 0;     ///< t* at the start of contact
+  double impulse_star = 0;  ///< I* = I omega_1 / (k_b L)
+  double duration_star = 0; ///< contact duration in t*
+};
+
+/// Why a lane stopped early (0 = ran to the end).
+enum LaneStatus : int32_t {
+  kLaneOk = 0,
+  kLaneNonFinite = 1,      ///< the state became NaN or infinite
+  kLaneImpactOverflow = 2, ///< more impacts than max_impacts_per_period * record
+  kLaneEventStorm = 3,     ///< more than the allowed number of switches inside one step (chatter)
+  kLaneNotRun = 4,         ///< the run was interrupted before this lane was computed
+};
+
+/// Floating-point type the lanes are advanced in.
+enum class Precision { Double, Float };
+
+/// Instruction set a kernel is compiled for; Scalar is the reference (one lane at a time).
+enum class Target { Scalar, SSE2, AVX2, AVX512, Best };
+
+/// Per-lane results of one call in CSR layout: lane l's impacts are impacts[offsets[l], offsets[l + 1]).
+struct LaneResults {
+  std::vector<int64_t> offsets;
+  std::vector<ImpactRecord> impacts;
+  std::vector<int32_t> status;
+  std::vector<int64_t> switches; ///< state switches per lane over the whole run (diagnostic)
+};
+
+/// Advances every lane through transient + record periods from rest; fills `out`.
+void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
+               Precision precision, Target target, LaneResults& out);
+
+/// Targets this CPU can run, Scalar first.
+std::vector<Target> available_targets();
+
+/// The target Best resolves to on this CPU.
+Target best_target();
+
+/// Lanes per batch of a target at a precision (1 for Scalar).
+int batch_width(Target target, Precision precision);
+
+/// Lower-case name of a target ("scalar", "sse2", "avx2", "avx512").
+std::string target_name(Target target);
+
+} // namespace vs

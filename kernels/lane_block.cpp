@@ -1,0 +1,130 @@
+#include "kernels/lane_block.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace vs::kernel {
+
+template <class T>
+T curvature_bound(const KernelModel<T>& km, int s, const T* x, const T* v, int stride, T xi, T omega, T gs, T gc) {
+  T m = 0;
+  for (int i = 0; i < km.n; ++i) {
+    const T w = km.w[s][i], xv = x[i * stride], vv = v[i * stride];
+    m += std::abs(km.psi[s][i]) * w * (1 + 2 * xi) * std::sqrt(vv * vv + w * w * xv * xv);
+  }
+  return m + omega * omega * std::sqrt(gs * gs + gc * gc);
+}
+
+template <class T>
+void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, int valid, int width,
+                        const KernelConfig& cfg) {
+  W = width;
+  n = km.n;
+  const size_t nm = static_cast<size_t>(n) * W;
+  for (auto* a : {&xa, &va, &xb, &vb, &psi_cur}) a->assign(nm, T(0));
+  phi_cur.assign(4 * nm, T(0));
+  for (int s = 0; s < 2; ++s) {
+    phi[s].assign(4 * nm, T(0));
+    for (auto* a : {&P[s], &Q[s], &eta_c[s]}) a->assign(nm, T(0));
+    for (auto* a : {&gs[s], &gc[s], &g0[s], &xi[s]}) a->assign(W, T(0));
+  }
+  for (auto* a : {&gs_cur, &gc_cur, &g0_cur, &sigma_cur, &margin, &fprev, &curvature, &noise, &omega, &h, &sin_in, &cos_in,
+                  &q_in})
+    a->assign(W, T(0));
+  h_exact.assign(W, 0);
+  state.assign(W, 0);
+  status.assign(W, kLaneOk);
+  count.assign(W, 0);
+  switches.assign(W, 0);
+  tau_in.assign(W, 0);
+  period_in.assign(W, 0);
+  capacity = cfg.max_impacts_per_period * cfg.record;
+  safety = cfg.safety;
+  resolution = cfg.graze_resolution;
+  impacts.assign(static_cast<size_t>(capacity) * W, ImpactRecord{});
+
+  for (int l = 0; l < W; ++l) {
+    const LaneSpec& ls = lanes[l < valid ? l : valid - 1];
+    const double Om = ls.omega_star, step = 2 * std::numbers::pi / (Om * cfg.steps_per_period);
+    omega[l] = static_cast<T>(Om);
+    h[l] = static_cast<T>(step);
+    h_exact[l] = step;
+    const double xis[2] = {ls.xi0, ls.xi1};
+    for (int s = 0; s < 2; ++s) {
+      xi[s][l] = static_cast<T>(xis[s]);
+      double gsum_s = 0, gsum_c = 0, gsum_0 = ls.c;
+      for (int i = 0; i < n; ++i) {
+        const size_t at = static_cast<size_t>(i) * W + l;
+        const double w = static_cast<double>(km.w[s][i]), z = xis[s], psi = static_cast<double>(km.psi[s][i]);
+        // Particular solution of eta'' + 2 z w eta' + w^2 eta = F sin(Om tau) - [s = 1] k c psi / omega_i^2.
+        const double F = static_cast<double>(km.gamma[s][i]) * ls.accel * km.force_scale;
+        const double a = w * w - Om * Om, b = 2 * z * w * Om, den = a * a + b * b;
+        const double Pi = F * a / den, Qi = -F * b / den;
+        const double ec = s == 1 ? -km.k * ls.c * psi * km.force_scale / (w * w) : 0.0;
+        P[s][at] = static_cast<T>(Pi);
+        Q[s][at] = static_cast<T>(Qi);
+        eta_c[s][at] = static_cast<T>(ec);
+        gsum_s += psi * Pi;
+        gsum_c += psi * Qi;
+        gsum_0 += psi * ec;
+        // Free damped oscillator over one step.
+        const double zw = z * w, wd = w * std::sqrt(1 - z * z), e = std::exp(-zw * step);
+        const double cs = std::cos(wd * step), sn = std::sin(wd * step);
+        phi[s][(0 * n + i) * W + l] = static_cast<T>(e * (cs + zw / wd * sn));
+        phi[s][(1 * n + i) * W + l] = static_cast<T>(e * sn / wd);
+        phi[s][(2 * n + i) * W + l] = static_cast<T>(-e * w * w / wd * sn);
+        phi[s][(3 * n + i) * W + l] = static_cast<T>(e * (cs - zw / wd * sn));
+      }
+      gs[s][l] = static_cast<T>(gsum_s);
+      gc[s][l] = static_cast<T>(gsum_c);
+      g0[s][l] = static_cast<T>(gsum_0);
+    }
+    // At rest relative to the base at tau = 0: eta = eta' = 0, so x = -(Q + eta_c), x' = -Om P.
+    const int s0 = ls.c >= 0 ? 0 : 1;
+    for (int i = 0; i < n; ++i) {
+      const size_t at = static_cast<size_t>(i) * W + l;
+      xa[at] = -(Q[s0][at] + eta_c[s0][at]);
+      va[at] = -omega[l] * P[s0][at];
+    }
+    period_in[l] = -1; // a contact open at the start began before any recorded period
+    enter_state(km, l, s0, xa.data() + l, va.data() + l, W);
+    fprev[l] = sigma_cur[l] * (g0_cur[l] + gc_cur[l]);
+    for (int i = 0; i < n; ++i) fprev[l] += sigma_cur[l] * psi_cur[static_cast<size_t>(i) * W + l] * xa[i * W + l];
+  }
+}
+
+template <class T>
+void LaneBlock<T>::enter_state(const KernelModel<T>& km, int l, int s, const T* x, const T* v, int stride) {
+  state[l] = s;
+  for (int e = 0; e < 4; ++e)
+    for (int i = 0; i < n; ++i) phi_cur[(e * n + i) * W + l] = phi[s][(e * n + i) * W + l];
+  for (int i = 0; i < n; ++i) psi_cur[static_cast<size_t>(i) * W + l] = km.psi[s][i];
+  gs_cur[l] = gs[s][l];
+  gc_cur[l] = gc[s][l];
+  g0_cur[l] = g0[s][l];
+  sigma_cur[l] = s == 0 ? T(-1) : T(1);
+  refresh_bound(km, l, x, v, stride);
+}
+
+template <class T>
+void LaneBlock<T>::refresh_bound(const KernelModel<T>& km, int l, const T* x, const T* v, int stride) {
+  const int s = state[l];
+  curvature[l] = curvature_bound(km, s, x, v, stride, xi[s][l], omega[l], gs[s][l], gc[s][l]);
+  margin[l] = static_cast<T>(safety) * curvature[l] * h[l] * h[l] / 8;
+  T scale = std::sqrt(gs[s][l] * gs[s][l] + gc[s][l] * gc[s][l]) + std::abs(g0[s][l]);
+  for (int i = 0; i < n; ++i) {
+    const T xv = x[i * stride], vv = v[i * stride] / km.w[s][i];
+    scale += std::abs(km.psi[s][i]) * std::sqrt(xv * xv + vv * vv);
+  }
+  noise[l] = std::max(static_cast<T>(resolution), 32 * std::numeric_limits<T>::epsilon()) * scale;
+}
+
+template float curvature_bound(const KernelModel<float>&, int, const float*, const float*, int, float, float, float,
+                               float);
+template double curvature_bound(const KernelModel<double>&, int, const double*, const double*, int, double, double,
+                                double, double);
+template struct LaneBlock<double>;
+template struct LaneBlock<float>;
+
+} // namespace vs::kernel

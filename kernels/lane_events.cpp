@@ -1,0 +1,271 @@
+#include "kernels/lane_events.hpp"
+
+#include "model/params.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace vs::kernel {
+
+namespace {
+
+constexpr int kMaxEventsPerStep = 64;
+constexpr int kStackDepth = 64;
+
+/// A lane's homogeneous state at offset s from the step start.
+template <class T> struct LaneState {
+  T x[kMaxModes], v[kMaxModes];
+  T s = 0;
+};
+
+/// f = sigma g and f' at one offset.
+template <class T> struct Sample {
+  T s, f, d;
+};
+
+/// Everything about lane l that the scalar event code reads, gathered once per call.
+template <class T> struct LaneView {
+  const KernelModel<T>& km;
+  LaneBlock<T>& b;
+  int l, W, n;
+  T sk, ck; ///< excitation phase at the step start
+
+  int st() const { return b.state[l]; }
+  T sigma() const { return b.sigma_cur[l]; }
+
+  // sin and cos of the excitation phase at offset s.
+  void phase(T s, T& sp, T& cp) const {
+    const T a = b.omega[l] * s, ca = std::cos(a), sa = std::sin(a);
+    sp = sk * ca + ck * sa;
+    cp = ck * ca - sk * sa;
+  }
+
+  // f and f' at the origin's own time (no propagation).
+  Sample<T> at_origin(const LaneState<T>& o) const {
+    T g = 0, gd = 0;
+    for (int i = 0; i < n; ++i) {
+      g += km.psi[st()][i] * o.x[i];
+      gd += km.psi[st()][i] * o.v[i];
+    }
+    return finish(o.s, g, gd);
+  }
+
+  // f and f' at offset s, propagating exactly from the origin; the state there goes to `out` if given.
+  Sample<T> evaluate(const LaneState<T>& o, T s, LaneState<T>* out) const {
+    const int j = st();
+    const T z = b.xi[j][l], dt = s - o.s, rz = std::sqrt(1 - z * z);
+    T g = 0, gd = 0;
+    for (int i = 0; i < n; ++i) {
+      const T w = km.w[j][i], zw = z * w, wd = w * rz;
+      const T e = std::exp(-zw * dt), c = std::cos(wd * dt), sn = std::sin(wd * dt);
+      const T x = e * ((c + zw / wd * sn) * o.x[i] + sn / wd * o.v[i]);
+      const T v = e * (-w * w / wd * sn * o.x[i] + (c - zw / wd * sn) * o.v[i]);
+      g += km.psi[j][i] * x;
+      gd += km.psi[j][i] * v;
+      if (out) out->x[i] = x, out->v[i] = v;
+    }
+    if (out) out->s = s;
+    return finish(s, g, gd);
+  }
+
+  Sample<T> finish(T s, T g, T gd) const {
+    T sp, cp;
+    phase(s, sp, cp);
+    const T gs = b.gs_cur[l], gc = b.gc_cur[l];
+    g += gs * sp + gc * cp + b.g0_cur[l];
+    gd += b.omega[l] * (gs * cp - gc * sp);
+    return {s, sigma() * g, sigma() * gd};
+  }
+};
+
+// No crossing of f = 0 inside [a, b] when both ends are <= 0 and |f''| <= M: the two Taylor bounds
+// f(a + t) <= f_a + d_a t + M t^2 / 2 and f(b - t) <= f_b - d_b t + M t^2 / 2 stay negative on overlapping ranges.
+// Only crossings that exceed the resolution `noise` count: the bounds are tested against that level.
+template <class T> bool excluded(const Sample<T>& a, const Sample<T>& b, T M, T noise) {
+  auto reach = [M, noise](T f, T slope) { // largest t with f + slope t + M t^2/2 < noise, for f <= noise
+    f = std::min(f - noise, T(0));
+    const T disc = std::sqrt(slope * slope - 2 * M * f);
+    return slope <= 0 ? (disc - slope) / M : (-2 * f) / (slope + disc);
+  };
+  return reach(a.f, a.d) + reach(b.f, -b.d) > b.s - a.s;
+}
+
+// Safeguarded Newton for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b).
+template <class T> T locate_root(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol) {
+  T t = lo.d > 0 ? lo.s - lo.f / lo.d : lo.s + (hi.s - lo.s) / 2;
+  for (int it = 0; it < 100; ++it) {
+    if (!(t > lo.s && t < hi.s)) t = lo.s - lo.f * (hi.s - lo.s) / (hi.f - lo.f);
+    if (!(t > lo.s && t < hi.s)) t = lo.s + (hi.s - lo.s) / 2;
+    const Sample<T> p = lv.evaluate(o, t, nullptr);
+    if (p.f == 0) return t;
+    (p.f > 0 ? hi : lo) = p;
+    const T next = p.d > 0 ? t - p.f / p.d : t;
+    if (std::abs(next - t) <= tol || hi.s - lo.s <= tol) return std::clamp(next, lo.s, hi.s);
+    t = next;
+  }
+  return lo.s + (hi.s - lo.s) / 2;
+}
+
+// Earliest offset in (a, b] where f crosses zero upward, proven absent or located to rounding level.
+template <class T>
+bool first_crossing(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T M, T& event) {
+  const T h = lv.b.h[lv.l];
+  const T min_width = h * 64 * std::numeric_limits<T>::epsilon();
+  const T tol = h * 4 * std::numeric_limits<T>::epsilon();
+  const T noise = lv.b.noise[lv.l];
+  M = std::max(M, std::numeric_limits<T>::min());
+  Sample<T> stack[kStackDepth][2];
+  int sp = 0;
+  stack[sp][0] = a, stack[sp][1] = b, ++sp;
+  while (sp > 0) {
+    --sp;
+    const Sample<T> u = stack[sp][0], w = stack[sp][1];
+    const T len = w.s - u.s;
+    if (len <= 0) continue;
+    if (w.f > noise) {
+      const bool monotone = u.d > 0 && w.d > 0 && u.d + w.d > M * len;
+      if (monotone || len <= min_width || sp + 2 > kStackDepth) {
+        event = locate_root(lv, o, u, w, tol);
+        return true;
+      }
+    } else if (excluded(u, w, M, noise) || len <= min_width || sp + 2 > kStackDepth) {
+      continue; // no crossing, or a graze below the resolution of T
+    }
+    const Sample<T> mid = lv.evaluate(o, u.s + len / 2, nullptr);
+    stack[sp][0] = mid, stack[sp][1] = w, ++sp;
+    stack[sp][0] = u, stack[sp][1] = mid, ++sp;
+  }
+  return false;
+}
+
+// q = sum psi (x' + 2 xi w x) / w^2 in S1, so that Int psi.x dtau over a contact is -(q_out - q_in).
+template <class T> T contact_q(const LaneView<T>& lv, const LaneState<T>& s) {
+  const T z = lv.b.xi[1][lv.l];
+  T q = 0;
+  for (int i = 0; i < lv.n; ++i) {
+    const T w = lv.km.w[1][i];
+    q += lv.km.psi[1][i] * (s.v[i] + 2 * z * w * s.x[i]) / (w * w);
+  }
+  return q;
+}
+
+// Switches lane l at the origin's time through T01 or T10, keeping g = 0 and g' continuous; records the impact.
+template <class T>
+void switch_state(const LaneView<T>& lv, LaneState<T>& o, int m, int k, const KernelConfig& cfg) {
+  LaneBlock<T>& b = lv.b;
+  const KernelModel<T>& km = lv.km;
+  const int l = lv.l, W = lv.W, n = lv.n, from = b.state[l], to = 1 - from;
+  const T om = b.omega[l];
+  T sp, cp;
+  lv.phase(o.s, sp, cp);
+  const double tau = (static_cast<double>(m) * cfg.steps_per_period + k) * b.h_exact[l] + static_cast<double>(o.s);
+  if (from == 1) { // release: close the open contact
+    const T q_out = contact_q(lv, o);
+    const double dur = tau - b.tau_in[l];
+    const double integral = -static_cast<double>(q_out - b.q_in[l]) +
+                            static_cast<double>(b.gs[1][l] * (b.cos_in[l] - cp) / om) +
+                            static_cast<double>(b.gc[1][l] * (sp - b.sin_in[l]) / om) +
+                            static_cast<double>(b.g0[1][l]) * dur;
+    if (b.period_in[l] >= cfg.transient) {
+      if (b.count[l] < b.capacity)
+        b.impacts[static_cast<size_t>(l) * b.capacity + b.count[l]++] = {b.tau_in[l], -km.impulse_scale * integral, dur};
+      else
+        b.status[l] = kLaneImpactOverflow;
+    }
+  }
+  T eta[kMaxModes], etad[kMaxModes], gd_old = 0;
+  for (int i = 0; i < n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W + l;
+    eta[i] = o.x[i] + b.P[from][at] * sp + b.Q[from][at] * cp + b.eta_c[from][at];
+    etad[i] = o.v[i] + om * (b.P[from][at] * cp - b.Q[from][at] * sp);
+    gd_old += km.psi[from][i] * etad[i];
+  }
+  T r = b.g0[0][l], rv = -gd_old; // g0[0] = c
+  for (int p = 0; p < n; ++p) {
+    T e = 0, ed = 0;
+    for (int q = 0; q < n; ++q) {
+      const T t = from == 0 ? km.t01[p * n + q] : km.t01[q * n + p];
+      e += t * eta[q];
+      ed += t * etad[q];
+    }
+    o.x[p] = e, o.v[p] = ed; // mapped eta, eta' (temporarily)
+    r += km.psi[to][p] * e;
+    rv += km.psi[to][p] * ed;
+  }
+  const T inv = km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0);
+  for (int i = 0; i < n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W + l;
+    const T e = o.x[i] - r * inv * km.psi[to][i], ed = o.v[i] - rv * inv * km.psi[to][i];
+    o.x[i] = e - (b.P[to][at] * sp + b.Q[to][at] * cp + b.eta_c[to][at]);
+    o.v[i] = ed - om * (b.P[to][at] * cp - b.Q[to][at] * sp);
+  }
+  b.enter_state(km, l, to, o.x, o.v, 1);
+  ++b.switches[l];
+  if (to == 1) { // contact begins
+    b.tau_in[l] = tau;
+    b.period_in[l] = m;
+    b.sin_in[l] = sp;
+    b.cos_in[l] = cp;
+    b.q_in[l] = contact_q(lv, o);
+  }
+}
+
+} // namespace
+
+template <class T> PhaseTable<T>::PhaseTable(int steps_per_period) {
+  for (int k = 0; k <= steps_per_period; ++k) {
+    const double a = 2 * std::numbers::pi * k / steps_per_period;
+    sin.push_back(static_cast<T>(k == steps_per_period ? 0.0 : std::sin(a)));
+    cos.push_back(static_cast<T>(k == steps_per_period ? 1.0 : std::cos(a)));
+  }
+}
+
+template <class T>
+void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k, bool flip, const PhaseTable<T>& ph,
+                 const KernelConfig& cfg) {
+  if (b.status[l] != kLaneOk) return;
+  const int W = b.W, n = km.n;
+  const LaneView<T> lv{km, b, l, W, n, ph.sin[k], ph.cos[k]};
+  const T* xr = b.x_read(flip) + l;
+  const T* vr = b.v_read(flip) + l;
+  T* xw = b.x_write(flip) + l;
+  T* vw = b.v_write(flip) + l;
+  const T h = b.h[l];
+  LaneState<T> o, end;
+  for (int i = 0; i < n; ++i) {
+    o.x[i] = xr[i * W], o.v[i] = vr[i * W];
+    end.x[i] = xw[i * W], end.v[i] = vw[i * W];
+  }
+  end.s = h;
+  Sample<T> f0 = lv.at_origin(o), f1 = lv.at_origin(end);
+  bool moved = false;
+  for (int events = 0;; ++events) {
+    T te;
+    if (!first_crossing(lv, o, f0, f1, b.curvature[l], te)) break;
+    if (events == kMaxEventsPerStep) {
+      b.status[l] = kLaneEventStorm;
+      return;
+    }
+    lv.evaluate(o, te, &o);
+    switch_state(lv, o, m, k, cfg);
+    f0 = lv.at_origin(o);
+    f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
+    f1 = lv.evaluate(o, h, &end);
+    moved = true;
+  }
+  if (!std::isfinite(f1.f)) b.status[l] = kLaneNonFinite;
+  if (!moved) return;
+  for (int i = 0; i < n; ++i) xw[i * W] = end.x[i], vw[i * W] = end.v[i];
+  b.fprev[l] = f1.f;
+}
+
+template struct PhaseTable<double>;
+template struct PhaseTable<float>;
+template void handle_step(const KernelModel<double>&, LaneBlock<double>&, int, int, int, bool,
+                          const PhaseTable<double>&, const KernelConfig&);
+template void handle_step(const KernelModel<float>&, LaneBlock<float>&, int, int, int, bool, const PhaseTable<float>&,
+                          const KernelConfig&);
+
+} // namespace vs::kernel
