@@ -1,0 +1,17 @@
+// The subcommands of the vibrosweep program.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <utility>
+
+namespace vs::cli {
+
+/// A registered subcommand and the function that runs it after parsing (returns the exit code).
+using Command = std::pair<CLI::App*, std::function<int()>>;
+
+/// `vibrosweep modes`: natural frequencies, participation factors, contact influences and T01 of both states.
+Command add_modes_command(CLI::App& app);
+
+} // namespace vs::cli

@@ -1,0 +1,95 @@
+// `vibrosweep modes`: the modal precomputation, as a table, as JSON, or as the HDF5 modal-data file.
+#include "cli/commands.hpp"
+#include "cli/param_options.hpp"
+#include "io/h5file.hpp"
+#include "io/modal_h5.hpp"
+#include "model/modes.hpp"
+#include "model/param_input.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <string>
+
+namespace vs::cli {
+
+namespace {
+
+struct ModesOptions {
+  ParamOptions params;
+  bool json = false;
+  std::string out;
+  int grid = 401;
+};
+
+std::string json_array(const std::vector<double>& v, double scale = 1) {
+  std::string s = "[";
+  char buf[32];
+  for (size_t i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.17g", i ? ", " : "", v[i] * scale);
+    s += buf;
+  }
+  return s + "]";
+}
+
+void print_json(const ModeSet& ms) {
+  std::printf("{\"omega1_rad_s\": %.17g, \"k_b\": %.17g, \"L\": %.17g, \"modes\": %d, \"states\": [", ms.omega1, ms.k_b,
+              ms.params.total_length(), ms.params.modes);
+  for (int s = 0; s < 2; ++s) {
+    const StateModes& st = ms.state[s];
+    std::printf("%s{\"omega_star\": %s, \"omega_rad_s\": %s, \"gamma\": %s, \"psi\": %s, \"orthonormality_error\": %.3g}",
+                s ? ", " : "", json_array(st.omega, 1 / ms.omega1).c_str(), json_array(st.omega).c_str(),
+                json_array(st.gamma).c_str(), json_array(st.psi).c_str(), ms.orthonormality_error(s));
+  }
+  std::printf("], \"T01\": [");
+  for (int p = 0; p < ms.T01.rows(); ++p) {
+    std::vector<double> row(ms.T01.cols());
+    for (int q = 0; q < ms.T01.cols(); ++q) row[q] = ms.T01(p, q);
+    std::printf("%s%s", p ? ", " : "", json_array(row).c_str());
+  }
+  std::printf("]}\n");
+}
+
+const char* symmetry_label(Symmetry s) {
+  return s == Symmetry::Symmetric ? "symmetric" : s == Symmetry::Antisymmetric ? "antisymmetric" : "";
+}
+
+void print_table(const ModeSet& ms) {
+  const Params& p = ms.params;
+  std::printf("omega_1 = %.6f rad/s (%.4f Hz)   k_b = %.6e N/m   L = %.6g m   k = %.6e N/m (k* = %.6g)\n", ms.omega1,
+              ms.omega1 / (2 * std::numbers::pi), ms.k_b, p.total_length(), p.contact.k, p.contact.k / ms.k_b);
+  for (int s = 0; s < 2; ++s) {
+    const StateModes& st = ms.state[s];
+    std::printf("\nstate S%d (%s)   orthonormality error %.2e\n", s, s == 0 ? "free" : "in contact",
+                ms.orthonormality_error(s));
+    std::printf("%5s %14s %14s %14s %14s  %s\n", "mode", "omega*", "Hz", "Gamma", "psi", "");
+    for (size_t i = 0; i < st.omega.size(); ++i)
+      std::printf("%5zu %14.8f %14.6f %14.6e %14.6e  %s\n", i + 1, st.omega[i] / ms.omega1,
+                  st.omega[i] / (2 * std::numbers::pi), st.gamma[i], st.psi[i], symmetry_label(st.symmetry[i]));
+  }
+}
+
+} // namespace
+
+Command add_modes_command(CLI::App& app) {
+  auto opt = std::make_shared<ModesOptions>();
+  CLI::App* sub = app.add_subcommand("modes", "natural frequencies and modes of both contact states");
+  opt->params.add_to(*sub);
+  sub->add_flag("--json", opt->json, "print one JSON object instead of the table");
+  sub->add_option("--out", opt->out, "write the modal data (HDF5, docs/modal-schema.md)");
+  sub->add_option("--grid", opt->grid, "mode-shape samples over [0, L] in --out")->check(CLI::Range(2, 1000000));
+  return {sub, [opt]() {
+            const Params p = opt->params.load();
+            if (!opt->out.empty()) check_writable(opt->out);
+            const ModeSet ms = solve_modes(p);
+            if (opt->json)
+              print_json(ms);
+            else
+              print_table(ms);
+            if (!opt->out.empty()) write_modal_h5(opt->out, ms, opt->grid, to_toml(p));
+            return 0;
+          }};
+}
+
+} // namespace vs::cli
