@@ -34,11 +34,18 @@ template <class T> struct Vec<T, ScalarArch> {
   static bool all_negative(T a, T b) { return a < T(0) && b < T(0); }
 };
 
+/// Observer of run_block that does nothing (the sweep's case).
+struct NoObserver {
+  template <class Block> void after_step(const Block&, int, int, bool) {}
+};
+
 /// Runs every step of every period for the block's W = Vec::width lanes: a closed-form propagator step
 /// x <- Phi(h) x per mode and state, the gap at the step end, and a cheap test that no crossing is possible
 /// (f at both ends plus the curvature margin below zero); lanes that fail it go to handle_step.
-template <class T, class Arch>
-void run_block(const KernelModel<T>& km, LaneBlock<T>& b, const KernelConfig& cfg, const PhaseTable<T>& ph) {
+/// `observer.after_step(block, m, k, flip)` sees the block after step k of period m (the state is in the write buffer).
+template <class T, class Arch, class Observer = NoObserver>
+void run_block(const KernelModel<T>& km, LaneBlock<T>& b, const KernelConfig& cfg, const PhaseTable<T>& ph,
+               Observer&& observer = {}) {
   using V = Vec<T, Arch>;
   using B = typename V::type;
   constexpr int W = V::width;
@@ -91,6 +98,7 @@ void run_block(const KernelModel<T>& km, LaneBlock<T>& b, const KernelConfig& cf
         for (int l = 0; l < W; ++l)
           if (!(std::max(f_start[l], f_end[l]) + margin[l] < 0)) handle_step(km, b, l, m, k, flip, ph, cfg);
       }
+      observer.after_step(b, m, k, flip);
       flip = !flip;
     }
   }

@@ -14,6 +14,12 @@ namespace vs::kernel {
 /// 64-byte aligned storage for unit-stride batch loads.
 template <class T> using aligned_vector = std::vector<T, xsimd::aligned_allocator<T, 64>>;
 
+/// One state switch: time t*, and the state entered (1: contact begins, 0: release).
+struct SwitchRecord {
+  double time_star;
+  int to;
+};
+
 /// W lanes; arrays indexed [mode][lane] (or [entry][mode][lane]) so a batch loads W consecutive lanes.
 template <class T> struct LaneBlock {
   int W = 0, n = 0;
@@ -39,6 +45,7 @@ template <class T> struct LaneBlock {
   aligned_vector<T> sin_in, cos_in, q_in;
   std::vector<ImpactRecord> impacts; ///< lane l: [l * capacity, l * capacity + count[l])
   int capacity = 0;
+  std::vector<SwitchRecord>* switch_log = nullptr; ///< if set, every switch of lane 0 is appended (traces)
   double safety = 1;        ///< KernelConfig::safety
   double resolution = 0;    ///< KernelConfig::graze_resolution
 
@@ -51,6 +58,8 @@ template <class T> struct LaneBlock {
   /// Recomputes lane l's curvature bound and detector margin from its state x, v (mode 0, then every stride).
   void refresh_bound(const KernelModel<T>& km, int l, const T* x, const T* v, int stride);
 
+  const T* x_written(bool flip) const { return flip ? xa.data() : xb.data(); } ///< state after a step
+  const T* v_written(bool flip) const { return flip ? va.data() : vb.data(); }
   T* x_read(bool flip) { return flip ? xb.data() : xa.data(); }
   T* v_read(bool flip) { return flip ? vb.data() : va.data(); }
   T* x_write(bool flip) { return flip ? xa.data() : xb.data(); }

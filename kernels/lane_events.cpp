@@ -203,6 +203,7 @@ void switch_state(const LaneView<T>& lv, LaneState<T>& o, int m, int k, const Ke
   }
   b.enter_state(km, l, to, o.x, o.v, 1);
   ++b.switches[l];
+  if (b.switch_log) b.switch_log->push_back({tau, to});
   if (to == 1) { // contact begins
     b.tau_in[l] = tau;
     b.period_in[l] = m;

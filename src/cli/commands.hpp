@@ -14,4 +14,10 @@ using Command = std::pair<CLI::App*, std::function<int()>>;
 /// `vibrosweep modes`: natural frequencies, participation factors, contact influences and T01 of both states.
 Command add_modes_command(CLI::App& app);
 
+/// `vibrosweep sweep`: impacts of every lane of a frequency grid, to HDF5.
+Command add_sweep_command(CLI::App& app);
+
+/// `vibrosweep trace`: one frequency's time history and exact event times, to HDF5.
+Command add_trace_command(CLI::App& app);
+
 } // namespace vs::cli

@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   CLI::App app{"vibrosweep: impact response of a beam-rigid body structure against a compliant stop"};
   app.require_subcommand(1);
   app.set_version_flag("--version", VIBROSWEEP_VERSION);
-  const std::vector<vs::cli::Command> commands = {vs::cli::add_modes_command(app)};
+  const std::vector<vs::cli::Command> commands = {vs::cli::add_modes_command(app), vs::cli::add_sweep_command(app),
+                                                  vs::cli::add_trace_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

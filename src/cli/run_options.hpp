@@ -1,0 +1,33 @@
+// Command-line options shared by the commands that run the kernel (sweep, trace).
+#pragma once
+
+#include "model/modal_model.hpp"
+#include "model/params.hpp"
+#include "sweep/sweep.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace vs::cli {
+
+/// The modal model a run uses and where it came from.
+struct ModalSource {
+  ModalModel model;
+  std::string source; ///< "exact" or the modal file
+};
+
+/// --transient, --record, --precision, --threads, --target, --steps-per-period, --modal.
+struct RunOptions {
+  int transient = 100, record = 50, steps = 32, threads = 0;
+  std::string precision = "double", target = "best", modal_file;
+
+  void add_to(CLI::App& app);
+  SweepSpec spec() const;                        ///< validated kernel settings; throws UsageError
+  ModalSource modal(const Params& p) const;      ///< exact modes of p, or the --modal file
+};
+
+/// Rejects a non-finite or non-positive excitation frequency (UsageError naming the option).
+void check_omega(double omega_star, const char* option);
+
+} // namespace vs::cli

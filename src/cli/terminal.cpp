@@ -1,0 +1,53 @@
+#include "cli/terminal.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <unistd.h>
+
+namespace vs::cli {
+
+namespace {
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
+} // namespace
+
+std::atomic<bool>& stop_requested() { return g_stop; }
+
+int stop_signal() { return g_signal; }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+ProgressBar::ProgressBar(bool quiet, double work_per_item, const char* unit)
+    : active_(!quiet && isatty(STDERR_FILENO)), work_per_item_(work_per_item), unit_(unit) {}
+
+void ProgressBar::update(int64_t done, int64_t total, double seconds) {
+  if (!active_ || total <= 0) return;
+  constexpr int kWidth = 30;
+  const double frac = static_cast<double>(done) / static_cast<double>(total);
+  const int filled = static_cast<int>(frac * kWidth);
+  char bar[kWidth + 1];
+  for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
+  bar[kWidth] = 0;
+  const double rate = seconds > 0 ? static_cast<double>(done) * work_per_item_ / seconds : 0;
+  const double eta = done > 0 ? seconds * static_cast<double>(total - done) / static_cast<double>(done) : 0;
+  std::fprintf(stderr, "\r[%s] %5.1f%% %lld/%lld lanes  %.3g %s/s  ETA %.0f s   ", bar, 100 * frac,
+               static_cast<long long>(done), static_cast<long long>(total), rate, unit_, eta);
+  std::fflush(stderr);
+}
+
+void ProgressBar::finish() {
+  if (active_) std::fprintf(stderr, "\n");
+}
+
+} // namespace vs::cli

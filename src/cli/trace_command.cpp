@@ -1,0 +1,48 @@
+// `vibrosweep trace`: one frequency's time history (y*, gap, state, modal coordinates, base) and event times.
+#include "cli/commands.hpp"
+#include "cli/param_options.hpp"
+#include "cli/run_options.hpp"
+#include "io/h5file.hpp"
+#include "io/trace_h5.hpp"
+#include "model/param_input.hpp"
+
+#include <cstdio>
+#include <memory>
+
+namespace vs::cli {
+
+Command add_trace_command(CLI::App& app) {
+  struct TraceOptions {
+    ParamOptions params;
+    RunOptions run;
+    double omega = 0;
+    int samples = 64;
+    std::string out;
+  };
+  auto opt = std::make_shared<TraceOptions>();
+  CLI::App* sub = app.add_subcommand("trace", "time history of one excitation frequency");
+  opt->params.add_to(*sub);
+  opt->run.add_to(*sub);
+  sub->add_option("--omega", opt->omega, "excitation frequency omega*")->required();
+  sub->add_option("--samples-per-period", opt->samples, "samples per excitation period (default 64)");
+  sub->add_option("--out", opt->out, "output HDF5 file (docs/sweep-schema.md)")->required();
+  return {sub, [opt]() {
+            const Params p = opt->params.load();
+            RunOptions run = opt->run;
+            run.steps = opt->samples;
+            if (opt->samples < 4 || opt->samples > 100000)
+              throw UsageError("--samples-per-period = " + std::to_string(opt->samples) + ": must be in [4, 100000]");
+            const SweepSpec spec = run.spec();
+            check_omega(opt->omega, "--omega");
+            check_writable(opt->out);
+            const ModalSource src = run.modal(p);
+            const LaneSpec lane = lanes_for(p, src.model.omega1, {opt->omega}).front();
+            const Trace tr = run_trace(src.model, lane, spec.kernel);
+            write_trace_h5(opt->out, src.model, lane, spec.kernel, tr, to_toml(p));
+            std::fprintf(stderr, "%zu samples, %zu switches, %zu impacts recorded\n", tr.time_star.size(),
+                         tr.switch_time_star.size(), tr.impacts.impacts.size());
+            return 0;
+          }};
+}
+
+} // namespace vs::cli

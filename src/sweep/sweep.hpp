@@ -1,0 +1,49 @@
+// An ensemble sweep: one lane per excitation frequency, run in chunks with progress and clean interruption.
+#pragma once
+
+#include "kernels/kernel_api.hpp"
+#include "model/modal_model.hpp"
+#include "model/params.hpp"
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace vs {
+
+/// What to sweep and how.
+struct SweepSpec {
+  std::vector<double> omega_star; ///< one lane per entry
+  KernelConfig kernel;
+  Precision precision = Precision::Double;
+  Target target = Target::Best;
+  int threads = 0; ///< 0: OpenMP default
+};
+
+/// The results of a sweep, complete or interrupted (lanes not run carry kLaneNotRun).
+struct SweepResult {
+  LaneResults lanes;
+  int64_t lanes_done = 0;
+  bool complete = false;
+  double seconds = 0;
+};
+
+/// Progress report: lanes finished so far, of total, after `seconds`.
+using ProgressFn = std::function<void(int64_t done, int64_t total, double seconds)>;
+
+/// Parses "MIN:MAX:COUNT" (inclusive, evenly spaced) into omega* values; throws std::invalid_argument.
+std::vector<double> parse_omega_grid(const std::string& text);
+
+/// Parses "a,b,c" into omega* values; throws std::invalid_argument.
+std::vector<double> parse_omega_list(const std::string& text);
+
+/// One lane per omega*: the parameter set's amplitude (constant acceleration, or constant displacement
+/// turned into A = e0 omega^2), damping and clearance.
+std::vector<LaneSpec> lanes_for(const Params& p, double omega1, const std::vector<double>& omega_star);
+
+/// Runs every lane; stops between chunks when `stop` becomes true, keeping what finished.
+SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
+                      const std::atomic<bool>& stop, const ProgressFn& progress);
+
+} // namespace vs
