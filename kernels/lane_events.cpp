@@ -92,25 +92,45 @@ template <class T> bool excluded(const Sample<T>& a, const Sample<T>& b, T M, T 
   return reach(a.f, a.d) + reach(b.f, -b.d) > b.s - a.s;
 }
 
-// Safeguarded Newton for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b).
-template <class T> T locate_root(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol) {
-  T t = lo.d > 0 ? lo.s - lo.f / lo.d : lo.s + (hi.s - lo.s) / 2;
+// Root in (a, b) of the cubic Hermite interpolant of f (bisection on the cubic; no evaluation of f).
+template <class T> T hermite_root(const Sample<T>& a, const Sample<T>& b) {
+  const T len = b.s - a.s;
+  auto cubic = [&](T u) { // u in [0, 1]
+    const T u2 = u * u, u3 = u2 * u;
+    return (2 * u3 - 3 * u2 + 1) * a.f + (u3 - 2 * u2 + u) * len * a.d + (-2 * u3 + 3 * u2) * b.f +
+           (u3 - u2) * len * b.d;
+  };
+  T lo = 0, hi = 1;
+  for (int it = 0; it < 30; ++it) {
+    const T mid = (lo + hi) / 2;
+    (cubic(mid) > 0 ? hi : lo) = mid;
+  }
+  return a.s + len * (lo + hi) / 2;
+}
+
+// Safeguarded Newton for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b), started from the
+// root of the cubic Hermite interpolant. Returns an evaluated point within tol of the root; its state goes to `at`.
+template <class T>
+T locate_root(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol, LaneState<T>& at) {
+  T t = hermite_root(lo, hi);
   for (int it = 0; it < 100; ++it) {
     if (!(t > lo.s && t < hi.s)) t = lo.s - lo.f * (hi.s - lo.s) / (hi.f - lo.f);
     if (!(t > lo.s && t < hi.s)) t = lo.s + (hi.s - lo.s) / 2;
-    const Sample<T> p = lv.evaluate(o, t, nullptr);
+    const Sample<T> p = lv.evaluate(o, t, &at);
     if (p.f == 0) return t;
     (p.f > 0 ? hi : lo) = p;
     const T next = p.d > 0 ? t - p.f / p.d : t;
-    if (std::abs(next - t) <= tol || hi.s - lo.s <= tol) return std::clamp(next, lo.s, hi.s);
+    if (std::abs(next - t) <= tol || hi.s - lo.s <= tol || it == 99) return t;
     t = next;
   }
-  return lo.s + (hi.s - lo.s) / 2;
+  return t; // not reached
 }
 
 // Earliest offset in (a, b] where f crosses zero upward, proven absent or located to rounding level.
+// The state at the event goes to `at`.
 template <class T>
-bool first_crossing(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T M, T& event) {
+bool first_crossing(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T M, T& event,
+                    LaneState<T>& at) {
   const T h = lv.b.h[lv.l];
   const T min_width = h * 64 * std::numeric_limits<T>::epsilon();
   const T tol = h * 4 * std::numeric_limits<T>::epsilon();
@@ -127,7 +147,7 @@ bool first_crossing(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> a, S
     if (w.f > noise) {
       const bool monotone = u.d > 0 && w.d > 0 && u.d + w.d > M * len;
       if (monotone || len <= min_width || sp + 2 > kStackDepth) {
-        event = locate_root(lv, o, u, w, tol);
+        event = locate_root(lv, o, u, w, tol, at);
         return true;
       }
     } else if (excluded(u, w, M, noise) || len <= min_width || sp + 2 > kStackDepth) {
@@ -244,12 +264,13 @@ void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k,
   bool moved = false;
   for (int events = 0;; ++events) {
     T te;
-    if (!first_crossing(lv, o, f0, f1, b.curvature[l], te)) break;
+    LaneState<T> at;
+    if (!first_crossing(lv, o, f0, f1, b.curvature[l], te, at)) break;
     if (events == kMaxEventsPerStep) {
       b.status[l] = kLaneEventStorm;
       return;
     }
-    lv.evaluate(o, te, &o);
+    o = at;
     switch_state(lv, o, m, k, cfg);
     f0 = lv.at_origin(o);
     f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
