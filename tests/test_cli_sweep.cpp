@@ -1,0 +1,193 @@
+// The sweep and trace commands end to end: output against the library, bad input, --modal, interruption.
+#include "io/h5file.hpp"
+#include "kernels/kernel_api.hpp"
+#include "model/modes.hpp"
+#include "model/params.hpp"
+#include "support/cli_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace vs::test {
+namespace {
+
+struct SweepFile {
+  std::vector<double> omega, time, impulse, duration;
+  std::vector<int64_t> offsets;
+  std::vector<int32_t> status;
+  int64_t complete = -1, lanes_done = -1;
+};
+
+SweepFile read_sweep(const std::string& path) {
+  H5Reader r(path);
+  SweepFile f;
+  f.omega = r.read_vector<double>("/omega_star");
+  f.offsets = r.read_vector<int64_t>("/impacts/offsets");
+  f.time = r.read_vector<double>("/impacts/time_star");
+  f.impulse = r.read_vector<double>("/impacts/impulse_star");
+  f.duration = r.read_vector<double>("/impacts/duration_star");
+  f.status = r.read_vector<int32_t>("/lane_status");
+  f.complete = r.read_int_attr("/", "complete");
+  f.lanes_done = r.read_int_attr("/", "lanes_done");
+  return f;
+}
+
+// The file holds exactly what run_lanes computes for the same lanes (the CLI adds no arithmetic of its own).
+TEST(CliSweep, FileEqualsLibraryRun) {
+  ScratchDir dir;
+  const std::string out = dir.file("s.h5");
+  const RunResult r = run_cli({"sweep", "--preset", "paper2007", "--omega-list", "1.36,2.04,2.3,0.9,3.1", "--transient",
+                               "30", "--record", "6", "--out", out, "--quiet"});
+  ASSERT_TRUE(r.ok()) << r;
+  const SweepFile f = read_sweep(out);
+  EXPECT_EQ(f.complete, 1);
+  const Params p = paper2007();
+  const ModalModel mm = solve_modes(p).modal();
+  std::vector<LaneSpec> lanes;
+  for (double w : f.omega) lanes.push_back({w, 9.81, p.damping.xi0, p.damping.xi1, p.contact.c});
+  KernelConfig cfg;
+  cfg.transient = 30;
+  cfg.record = 6;
+  LaneResults ref;
+  run_lanes(mm, lanes, cfg, Precision::Double, Target::Best, ref);
+  ASSERT_EQ(f.offsets, ref.offsets);
+  ASSERT_GT(ref.impacts.size(), 0u);
+  for (size_t i = 0; i < ref.impacts.size(); ++i) {
+    EXPECT_EQ(f.time[i], ref.impacts[i].time_star);
+    EXPECT_EQ(f.impulse[i], ref.impacts[i].impulse_star);
+    EXPECT_EQ(f.duration[i], ref.impacts[i].duration_star);
+  }
+  EXPECT_EQ(f.status, ref.status);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"s.h5"});
+}
+
+// Modal data written by `modes --out` drives the sweep to the same result as the exact modes.
+TEST(CliSweep, ModalFileDrivesTheSameSweep) {
+  ScratchDir dir;
+  ASSERT_TRUE(run_cli({"modes", "--preset", "paper2007", "--out", dir.file("m.h5")}).ok());
+  const std::vector<std::string> common = {"sweep", "--omega", "1:3:7", "--transient", "20", "--record", "5", "--quiet"};
+  auto args_exact = common, args_modal = common;
+  args_exact.insert(args_exact.end(), {"--out", dir.file("a.h5")});
+  args_modal.insert(args_modal.end(), {"--modal", dir.file("m.h5"), "--out", dir.file("b.h5")});
+  ASSERT_TRUE(run_cli(args_exact).ok());
+  const RunResult rm = run_cli(args_modal);
+  ASSERT_TRUE(rm.ok()) << rm;
+  const SweepFile a = read_sweep(dir.file("a.h5")), b = read_sweep(dir.file("b.h5"));
+  EXPECT_EQ(a.offsets, b.offsets);
+  EXPECT_EQ(a.impulse, b.impulse);
+  EXPECT_EQ(a.time, b.time);
+}
+
+// Each bad input: exit code 2, a message naming the problem, and no file written.
+TEST(CliSweep, BadInputExitsTwoAndWritesNothing) {
+  ScratchDir dir;
+  const std::string out = dir.file("x.h5");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--omega-list", "0,1.2"}, "omega"},
+      {{"--omega-list", "-1"}, "omega"},
+      {{"--omega", "1:2:0"}, "COUNT"},
+      {{"--omega", "2:1:5"}, "MAX"},
+      {{"--omega", "1:2"}, "MIN:MAX:COUNT"},
+      {{"--omega-list", ""}, "omega-list"},
+      {{}, "--omega"},
+      {{"--omega", "1:2:3", "--omega-list", "1"}, "exactly one"},
+      {{"--omega", "1:2:3", "--record", "0"}, "--record"},
+      {{"--omega", "1:2:3", "--transient", "-1"}, "--transient"},
+      {{"--omega", "1:2:3", "--precision", "half"}, "--precision"},
+      {{"--omega", "1:2:3", "--target", "neon"}, "--target"},
+      {{"--omega", "1:2:3", "--steps-per-period", "2"}, "--steps-per-period"},
+      {{"--omega", "1:2:3", "--modal", dir.file("missing.h5")}, "missing.h5"},
+      {{"--omega", "1:2:3", "--set", "damping.xi1=1.5"}, "damping.xi1"},
+  };
+  for (const auto& [extra, needle] : cases) {
+    std::vector<std::string> args = {"sweep", "--out", out, "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 2) << r;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
+    EXPECT_TRUE(dir.entries().empty()) << r;
+  }
+  const RunResult r = run_cli({"sweep", "--omega", "1:2:3", "--out", dir.file("no/such/dir/x.h5"), "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << r;
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+// SIGINT stops a long sweep between chunks: finished lanes are kept in a file marked incomplete.
+TEST(CliSweep, InterruptKeepsFinishedLanes) {
+  ScratchDir dir;
+  const std::string out = dir.file("big.h5");
+  const std::string cli = cli_path();
+  std::vector<std::string> args = {cli,          "sweep",   "--omega", "0.5:3.5:400000", "--transient", "100",
+                                   "--record", "50",      "--out",   out,              "--quiet"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  ASSERT_TRUE(std::filesystem::exists(out));
+  const SweepFile f = read_sweep(out);
+  EXPECT_EQ(f.complete, 0);
+  ASSERT_GT(f.lanes_done, 0);
+  ASSERT_LT(f.lanes_done, 400000);
+  ASSERT_EQ(f.offsets.size(), 400001u);
+  EXPECT_EQ(f.offsets.back(), static_cast<int64_t>(f.impulse.size()));
+  for (int64_t l = 0; l < 400000; ++l) {
+    if (l < f.lanes_done)
+      ASSERT_NE(f.status[l], kLaneNotRun) << l;
+    else
+      ASSERT_EQ(f.status[l], kLaneNotRun) << l;
+  }
+  EXPECT_EQ(f.offsets[f.lanes_done], f.offsets.back()); // lanes not run hold no impacts
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"big.h5"});
+}
+
+// trace records the same impacts as a sweep of its frequency (the closed form does not depend on the grid),
+// and its samples are consistent with its states.
+TEST(CliTrace, MatchesSweepAndStatesMatchGap) {
+  ScratchDir dir;
+  ASSERT_TRUE(run_cli({"trace", "--omega", "2.3", "--transient", "40", "--record", "4", "--out", dir.file("t.h5")}).ok());
+  ASSERT_TRUE(run_cli({"sweep", "--omega-list", "2.3", "--transient", "40", "--record", "4", "--out", dir.file("s.h5"),
+                       "--quiet"})
+                  .ok());
+  H5Reader t(dir.file("t.h5"));
+  const SweepFile s = read_sweep(dir.file("s.h5"));
+  const auto imp = t.read_vector<double>("/impacts/impulse_star"), tin = t.read_vector<double>("/impacts/time_star");
+  ASSERT_EQ(imp.size(), s.impulse.size());
+  ASSERT_GT(imp.size(), 0u);
+  for (size_t i = 0; i < imp.size(); ++i) {
+    EXPECT_NEAR(imp[i], s.impulse[i], 1e-10 * std::abs(s.impulse[i]));
+    EXPECT_NEAR(tin[i], s.time[i], 1e-9);
+  }
+  const auto gap = t.read_vector<double>("/gap_star"), y = t.read_vector<double>("/y_star");
+  const auto state = t.read_vector<int32_t>("/state");
+  ASSERT_EQ(gap.size(), 4u * 64u);
+  double amp = 0;
+  for (double g : gap) amp = std::max(amp, std::abs(g));
+  for (size_t i = 0; i < gap.size(); ++i) {
+    if (state[i] == 0)
+      EXPECT_GE(gap[i], -1e-9 * amp) << i;
+    else
+      EXPECT_LE(gap[i], 1e-9 * amp) << i;
+  }
+  // a = Lm/2, c = 0: the gap is the centroid displacement.
+  for (size_t i = 0; i < gap.size(); ++i) EXPECT_NEAR(gap[i], y[i], 1e-12 * amp);
+}
+
+} // namespace
+} // namespace vs::test
