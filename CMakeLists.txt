@@ -48,6 +48,8 @@ gtest_discover_tests(vibrosweep_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
 if(BENCH_SOURCES)
-  add_executable(vibrosweep_bench ${BENCH_SOURCES})
+  # The Odeint baseline reuses the tests' oracle integrator.
+  add_executable(vibrosweep_bench ${BENCH_SOURCES} tests/support/odeint_oracle.cpp)
+  target_include_directories(vibrosweep_bench PRIVATE tests)
   target_link_libraries(vibrosweep_bench PRIVATE vibrosweep_core benchmark::benchmark Boost::headers)
 endif()

@@ -53,40 +53,40 @@ void run_block(const KernelModel<T>& km, LaneBlock<T>& b, const KernelConfig& cf
   const size_t nw = static_cast<size_t>(n) * W;
   alignas(64) T f_start[W], f_end[W], margin[W];
   bool flip = false;
+  const int nt = b.nt;
   for (int m = 0; m < periods; ++m) {
-    for (int l = 0; l < W; ++l) b.refresh_bound(km, l, b.x_read(flip) + l, b.v_read(flip) + l, W);
+    b.period_boundary(km, m, flip);
     for (int k = 0; k < spp; ++k) {
       const T* xr = b.x_read(flip);
       const T* vr = b.v_read(flip);
       T* xw = b.x_write(flip);
       T* vw = b.v_write(flip);
+      const T* txr = b.tx_read(flip);
+      const T* tvr = b.tv_read(flip);
+      T* txw = b.tx_write(flip);
+      T* tvw = b.tv_write(flip);
       const T* phi = b.phi_cur.data();
       const T* psi = b.psi_cur.data();
-      B acc0(T(0)), acc1(T(0));
-      int i = 0;
-      for (; i + 1 < n; i += 2) {
-        for (int u = 0; u < 2; ++u) {
-          const size_t at = static_cast<size_t>(i + u) * W;
-          const B x = V::load(xr + at), v = V::load(vr + at);
-          const B xn = V::fma(V::load(phi + at), x, V::load(phi + nw + at) * v);
-          const B vn = V::fma(V::load(phi + 2 * nw + at), x, V::load(phi + 3 * nw + at) * v);
-          V::store(xw + at, xn);
-          V::store(vw + at, vn);
-          (u == 0 ? acc0 : acc1) = V::fma(V::load(psi + at), xn, u == 0 ? acc0 : acc1);
+      B acc[2] = {B(T(0)), B(T(0))};
+      for (int i = 0; i < n; ++i) {
+        const size_t at = static_cast<size_t>(i) * W;
+        const B p11 = V::load(phi + at), p12 = V::load(phi + nw + at);
+        const B p21 = V::load(phi + 2 * nw + at), p22 = V::load(phi + 3 * nw + at);
+        const B x = V::load(xr + at), v = V::load(vr + at);
+        const B xn = V::fma(p11, x, p12 * v);
+        V::store(xw + at, xn);
+        V::store(vw + at, V::fma(p21, x, p22 * v));
+        acc[i & 1] = V::fma(V::load(psi + at), xn, acc[i & 1]);
+        for (int j = 0; j < nt; ++j) { // tangents: the same linear propagator
+          const size_t tat = static_cast<size_t>(j) * nw + at;
+          const B dx = V::load(txr + tat), dv = V::load(tvr + tat);
+          V::store(txw + tat, V::fma(p11, dx, p12 * dv));
+          V::store(tvw + tat, V::fma(p21, dx, p22 * dv));
         }
       }
-      for (; i < n; ++i) {
-        const size_t at = static_cast<size_t>(i) * W;
-        const B x = V::load(xr + at), v = V::load(vr + at);
-        const B xn = V::fma(V::load(phi + at), x, V::load(phi + nw + at) * v);
-        const B vn = V::fma(V::load(phi + 2 * nw + at), x, V::load(phi + 3 * nw + at) * v);
-        V::store(xw + at, xn);
-        V::store(vw + at, vn);
-        acc0 = V::fma(V::load(psi + at), xn, acc0);
-      }
       const B sn(ph.sin[k + 1]), cs(ph.cos[k + 1]);
-      const B g = acc0 + acc1 + V::fma(V::load(b.gs_cur.data()), sn,
-                                       V::fma(V::load(b.gc_cur.data()), cs, V::load(b.g0_cur.data())));
+      const B g = acc[0] + acc[1] + V::fma(V::load(b.gs_cur.data()), sn,
+                                           V::fma(V::load(b.gc_cur.data()), cs, V::load(b.g0_cur.data())));
       const B f = V::load(b.sigma_cur.data()) * g;
       const B fp = V::load(b.fprev.data());
       const B mg = V::load(b.margin.data());
@@ -102,9 +102,12 @@ void run_block(const KernelModel<T>& km, LaneBlock<T>& b, const KernelConfig& cf
       flip = !flip;
     }
   }
+  b.period_boundary(km, periods, flip);
   if (flip) { // leave the final state in the A buffers
     std::swap(b.xa, b.xb);
     std::swap(b.va, b.vb);
+    std::swap(b.txa, b.txb);
+    std::swap(b.tva, b.tvb);
   }
 }
 

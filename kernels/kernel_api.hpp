@@ -25,6 +25,14 @@ struct KernelConfig {
   int max_impacts_per_period = 16; ///< recording capacity per lane; beyond it the lane is flagged
   double safety = 1.0;             ///< factor on the rigorous curvature bound of the event detector (>= 1 is safe)
   double graze_resolution = 1e-12; ///< penetrations below this fraction of the gap's scale are not contacts
+  int tangents = 0; ///< 0: none; 1: one Benettin vector (largest Lyapunov exponent); 2N: tangent matrix from identity
+  int strobe = 0;   ///< stroboscopic states kept per lane: the last `strobe` period boundaries (period detection)
+};
+
+/// Initial state of a lane at t = 0 (default: rest in S0, or S1 when c < 0): state and eta, eta' (N each, d/dt*).
+struct LaneStart {
+  int32_t state = 0;
+  std::vector<double> eta, eta_dot;
 };
 
 /// One recorded contact (all nondimensional, MODEL.md).
@@ -55,11 +63,22 @@ struct LaneResults {
   std::vector<ImpactRecord> impacts;
   std::vector<int32_t> status;
   std::vector<int64_t> switches; ///< state switches per lane over the whole run (diagnostic)
+  /// State at the end of the run (a period boundary): [l], [l * N + i].
+  std::vector<int32_t> final_state;
+  std::vector<double> final_eta, final_eta_dot;
+  /// tangents == 1: largest Lyapunov exponent per unit t* over the recorded periods, and the standard error of
+  /// its estimate from 8 blocks of the record.
+  std::vector<double> lyapunov, lyapunov_err;
+  /// tangents > 1: final tangent vectors [l][j][2N] (d eta then d eta'); column j of the state-transition matrix.
+  std::vector<double> tangent;
+  /// strobe > 0: the last strobe period-boundary states, oldest first: [l][k][2N] and [l][k].
+  std::vector<double> strobe;
+  std::vector<int32_t> strobe_state;
 };
 
-/// Advances every lane through transient + record periods from rest; fills `out`.
+/// Advances every lane through transient + record periods from rest (or from `starts`); fills `out`.
 void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
-               Precision precision, Target target, LaneResults& out);
+               Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts = nullptr);
 
 /// Targets this CPU can run, Scalar first.
 std::vector<Target> available_targets();

@@ -1,5 +1,7 @@
 #include "kernels/lane_block.hpp"
 
+#include "model/params.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -17,8 +19,8 @@ T curvature_bound(const KernelModel<T>& km, int s, const T* x, const T* v, int s
 }
 
 template <class T>
-void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, int valid, int width,
-                        const KernelConfig& cfg) {
+void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const LaneStart* starts, int valid,
+                        int width, const KernelConfig& cfg) {
   W = width;
   n = km.n;
   const size_t nm = static_cast<size_t>(n) * W;
@@ -26,7 +28,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, int val
   phi_cur.assign(4 * nm, T(0));
   for (int s = 0; s < 2; ++s) {
     phi[s].assign(4 * nm, T(0));
-    for (auto* a : {&P[s], &Q[s], &eta_c[s]}) a->assign(nm, T(0));
+    for (auto* a : {&P[s], &Q[s], &eta_c[s], &F[s]}) a->assign(nm, T(0));
     for (auto* a : {&gs[s], &gc[s], &g0[s], &xi[s]}) a->assign(W, T(0));
   }
   for (auto* a : {&gs_cur, &gc_cur, &g0_cur, &sigma_cur, &margin, &fprev, &curvature, &noise, &omega, &h, &sin_in, &cos_in,
@@ -43,6 +45,17 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, int val
   safety = cfg.safety;
   resolution = cfg.graze_resolution;
   impacts.assign(static_cast<size_t>(capacity) * W, ImpactRecord{});
+  nt = cfg.tangents;
+  for (auto* a : {&txa, &tva, &txb, &tvb}) a->assign(static_cast<size_t>(nt) * nm, T(0));
+  tx_scratch.assign(static_cast<size_t>(nt) * n, T(0));
+  tv_scratch.assign(static_cast<size_t>(nt) * n, T(0));
+  transient = cfg.transient;
+  record = cfg.record;
+  periods = cfg.transient + cfg.record;
+  strobe = cfg.strobe;
+  lyap_blocks.assign(static_cast<size_t>(kLyapunovBlocks) * W, 0.0);
+  strobe_ring.assign(static_cast<size_t>(W) * strobe * 2 * n, 0.0);
+  strobe_ring_state.assign(static_cast<size_t>(W) * strobe, 0);
 
   for (int l = 0; l < W; ++l) {
     const LaneSpec& ls = lanes[l < valid ? l : valid - 1];
@@ -57,12 +70,13 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, int val
       for (int i = 0; i < n; ++i) {
         const size_t at = static_cast<size_t>(i) * W + l;
         const double w = static_cast<double>(km.w[s][i]), z = xis[s], psi = static_cast<double>(km.psi[s][i]);
-        // Particular solution of eta'' + 2 z w eta' + w^2 eta = F sin(Om tau) - [s = 1] k c psi / omega_i^2.
-        const double F = static_cast<double>(km.gamma[s][i]) * ls.accel * km.force_scale;
+        // Particular solution of eta'' + 2 z w eta' + w^2 eta = force sin(Om tau) - [s = 1] k c psi / omega_i^2.
+        const double force = static_cast<double>(km.gamma[s][i]) * ls.accel * km.force_scale;
         const double a = w * w - Om * Om, b = 2 * z * w * Om, den = a * a + b * b;
-        const double Pi = F * a / den, Qi = -F * b / den;
+        const double Pi = force * a / den, Qi = -force * b / den;
         const double ec = s == 1 ? -km.k * ls.c * psi * km.force_scale / (w * w) : 0.0;
         P[s][at] = static_cast<T>(Pi);
+        F[s][at] = static_cast<T>(force);
         Q[s][at] = static_cast<T>(Qi);
         eta_c[s][at] = static_cast<T>(ec);
         gsum_s += psi * Pi;
@@ -80,13 +94,27 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, int val
       gc[s][l] = static_cast<T>(gsum_c);
       g0[s][l] = static_cast<T>(gsum_0);
     }
-    // At rest relative to the base at tau = 0: eta = eta' = 0, so x = -(Q + eta_c), x' = -Om P.
-    const int s0 = ls.c >= 0 ? 0 : 1;
+    // Start: at rest relative to the base (eta = eta' = 0), or the given state; x = eta - particular at tau = 0.
+    const LaneStart* st = starts ? &starts[l < valid ? l : valid - 1] : nullptr;
+    const int s0 = st ? st->state : (ls.c >= 0 ? 0 : 1);
     for (int i = 0; i < n; ++i) {
       const size_t at = static_cast<size_t>(i) * W + l;
-      xa[at] = -(Q[s0][at] + eta_c[s0][at]);
-      va[at] = -omega[l] * P[s0][at];
+      const T eta = st ? static_cast<T>(st->eta[i]) : T(0), etad = st ? static_cast<T>(st->eta_dot[i]) : T(0);
+      xa[at] = eta - (Q[s0][at] + eta_c[s0][at]);
+      va[at] = etad - omega[l] * P[s0][at];
     }
+    // Tangents: one fixed unit vector (Benettin), or the identity (state-transition matrix).
+    for (int j = 0; j < nt; ++j)
+      for (int i = 0; i < n; ++i) {
+        const size_t at = (static_cast<size_t>(j) * n + i) * W + l;
+        if (nt == 1) {
+          txa[at] = static_cast<T>(1 / std::sqrt(2.0 * n) / km.w[s0][i]);
+          tva[at] = static_cast<T>(1 / std::sqrt(2.0 * n));
+        } else {
+          txa[at] = j == i ? T(1) : T(0);
+          tva[at] = j == n + i ? T(1) : T(0);
+        }
+      }
     period_in[l] = -1; // a contact open at the start began before any recorded period
     enter_state(km, l, s0, xa.data() + l, va.data() + l, W);
     fprev[l] = sigma_cur[l] * (g0_cur[l] + gc_cur[l]);
@@ -124,6 +152,48 @@ template float curvature_bound(const KernelModel<float>&, int, const float*, con
                                float);
 template double curvature_bound(const KernelModel<double>&, int, const double*, const double*, int, double, double,
                                 double, double);
+template <class T> void LaneBlock<T>::physical(int l, const T* x, const T* v, T sp, T cp, T* eta, T* eta_dot) const {
+  const int s = state[l];
+  for (int i = 0; i < n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W + l;
+    eta[i] = x[i * W] + P[s][at] * sp + Q[s][at] * cp + eta_c[s][at];
+    eta_dot[i] = v[i * W] + omega[l] * (P[s][at] * cp - Q[s][at] * sp);
+  }
+}
+
+template <class T> void LaneBlock<T>::period_boundary(const KernelModel<T>& km, int m, bool flip) {
+  const T* x = flip ? xb.data() : xa.data();
+  const T* v = flip ? vb.data() : va.data();
+  T* tx = flip ? txb.data() : txa.data();
+  T* tv = flip ? tvb.data() : tva.data();
+  for (int l = 0; l < W; ++l) {
+    if (nt == 1 && m > 0) { // renormalize the Benettin vector in the norm sum w^2 dx^2 + dv^2
+      const int s = state[l];
+      double norm2 = 0;
+      for (int i = 0; i < n; ++i) {
+        const double w = km.w[s][i], a = tx[i * W + l], b = tv[i * W + l];
+        norm2 += w * w * a * a + b * b;
+      }
+      const double norm = std::sqrt(norm2);
+      if (m - 1 >= transient && norm > 0 && std::isfinite(norm)) {
+        const int blk = static_cast<int>(static_cast<int64_t>(m - 1 - transient) * kLyapunovBlocks / record);
+        lyap_blocks[static_cast<size_t>(blk) * W + l] += std::log(norm);
+      }
+      const T inv = norm > 0 && std::isfinite(norm) ? static_cast<T>(1 / norm) : T(1);
+      for (int i = 0; i < n; ++i) tx[i * W + l] *= inv, tv[i * W + l] *= inv;
+    }
+    if (strobe > 0 && m > periods - strobe) { // phase 0: sin = 0, cos = 1
+      const int k = m % strobe;
+      T eta[kMaxModes], etad[kMaxModes];
+      physical(l, x + l, v + l, T(0), T(1), eta, etad);
+      double* dst = strobe_ring.data() + (static_cast<size_t>(l) * strobe + k) * 2 * n;
+      for (int i = 0; i < n; ++i) dst[i] = eta[i], dst[n + i] = etad[i];
+      strobe_ring_state[static_cast<size_t>(l) * strobe + k] = state[l];
+    }
+    if (m < periods) refresh_bound(km, l, x + l, v + l, W);
+  }
+}
+
 template struct LaneBlock<double>;
 template struct LaneBlock<float>;
 

@@ -27,8 +27,12 @@ template <class T> struct LaneBlock {
   aligned_vector<T> xa, va, xb, vb;
   // Step propagator of the current state (p11, p12, p21, p22) and its contact influences.
   aligned_vector<T> phi_cur, psi_cur;
-  // Per state: step propagator, particular solution P sin + Q cos + eta_c.
-  aligned_vector<T> phi[2], P[2], Q[2], eta_c[2];
+  // Per state: step propagator, particular solution P sin + Q cos + eta_c, modal force amplitude F.
+  aligned_vector<T> phi[2], P[2], Q[2], eta_c[2], F[2];
+  // Tangent vectors [j][mode][lane], double-buffered like x; scratch for the event code of one lane.
+  int nt = 0;
+  aligned_vector<T> txa, tva, txb, tvb;
+  std::vector<T> tx_scratch, tv_scratch;
   // Per lane, current state: gap = psi.x + gs sin + gc cos + g0; f = sigma g must stay < 0.
   aligned_vector<T> gs_cur, gc_cur, g0_cur, sigma_cur, margin, fprev, curvature;
   aligned_vector<T> noise; ///< rounding level of f: crossings by less than this are not events
@@ -45,12 +49,28 @@ template <class T> struct LaneBlock {
   aligned_vector<T> sin_in, cos_in, q_in;
   std::vector<ImpactRecord> impacts; ///< lane l: [l * capacity, l * capacity + count[l])
   int capacity = 0;
+  // Analysis: Lyapunov block sums, stroboscopic ring, final state.
+  int periods = 0, transient = 0, record = 0, strobe = 0;
+  std::vector<double> lyap_blocks;             ///< [block][lane] sum of log growth
+  std::vector<double> strobe_ring;             ///< [lane][k][2N], k = period boundary modulo strobe
+  std::vector<int32_t> strobe_ring_state;      ///< [lane][k]
   std::vector<SwitchRecord>* switch_log = nullptr; ///< if set, every switch of lane 0 is appended (traces)
   double safety = 1;        ///< KernelConfig::safety
   double resolution = 0;    ///< KernelConfig::graze_resolution
 
-  /// Sets up W lanes from `lanes[0, valid)`; lanes beyond `valid` repeat the last one (padding).
-  void init(const KernelModel<T>& km, const LaneSpec* lanes, int valid, int width, const KernelConfig& cfg);
+  /// Number of Lyapunov blocks of the record.
+  static constexpr int kLyapunovBlocks = 8;
+
+  /// Sets up W lanes from `lanes[0, valid)` (and their starts, if given); lanes beyond `valid` repeat the last.
+  void init(const KernelModel<T>& km, const LaneSpec* lanes, const LaneStart* starts, int valid, int width,
+            const KernelConfig& cfg);
+
+  /// Work at the boundary before period m (m = periods: the end): Lyapunov renormalization of the period
+  /// that ended, stroboscopic sample, detector bound refresh.
+  void period_boundary(const KernelModel<T>& km, int m, bool flip);
+
+  /// eta and eta' of lane l at the excitation phase (sin, cos) from its homogeneous state x, v (stride W).
+  void physical(int l, const T* x, const T* v, T sp, T cp, T* eta, T* eta_dot) const;
 
   /// Makes state s the current state of lane l (copies its tables); x, v: the lane's mode 0, then every stride.
   void enter_state(const KernelModel<T>& km, int l, int s, const T* x, const T* v, int stride);
@@ -61,6 +81,10 @@ template <class T> struct LaneBlock {
   const T* x_written(bool flip) const { return flip ? xa.data() : xb.data(); } ///< state after a step
   const T* v_written(bool flip) const { return flip ? va.data() : vb.data(); }
   T* x_read(bool flip) { return flip ? xb.data() : xa.data(); }
+  T* tx_read(bool flip) { return flip ? txb.data() : txa.data(); }
+  T* tv_read(bool flip) { return flip ? tvb.data() : tva.data(); }
+  T* tx_write(bool flip) { return flip ? txa.data() : txb.data(); }
+  T* tv_write(bool flip) { return flip ? tva.data() : tvb.data(); }
   T* v_read(bool flip) { return flip ? vb.data() : va.data(); }
   T* x_write(bool flip) { return flip ? xa.data() : xb.data(); }
   T* v_write(bool flip) { return flip ? va.data() : vb.data(); }

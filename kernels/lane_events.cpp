@@ -14,9 +14,11 @@ namespace {
 constexpr int kMaxEventsPerStep = 64;
 constexpr int kStackDepth = 64;
 
-/// A lane's homogeneous state at offset s from the step start.
+/// A lane's homogeneous state at offset s from the step start, and the propagator (p11, p12, p21, p22 per mode)
+/// that carried it there from the origin it was evaluated from.
 template <class T> struct LaneState {
   T x[kMaxModes], v[kMaxModes];
+  T phi[4][kMaxModes];
   T s = 0;
 };
 
@@ -60,11 +62,15 @@ template <class T> struct LaneView {
     for (int i = 0; i < n; ++i) {
       const T w = km.w[j][i], zw = z * w, wd = w * rz;
       const T e = std::exp(-zw * dt), c = std::cos(wd * dt), sn = std::sin(wd * dt);
-      const T x = e * ((c + zw / wd * sn) * o.x[i] + sn / wd * o.v[i]);
-      const T v = e * (-w * w / wd * sn * o.x[i] + (c - zw / wd * sn) * o.v[i]);
+      const T p11 = e * (c + zw / wd * sn), p12 = e * sn / wd, p21 = -e * w * w / wd * sn, p22 = e * (c - zw / wd * sn);
+      const T x = p11 * o.x[i] + p12 * o.v[i];
+      const T v = p21 * o.x[i] + p22 * o.v[i];
       g += km.psi[j][i] * x;
       gd += km.psi[j][i] * v;
-      if (out) out->x[i] = x, out->v[i] = v;
+      if (out) {
+        out->x[i] = x, out->v[i] = v;
+        out->phi[0][i] = p11, out->phi[1][i] = p12, out->phi[2][i] = p21, out->phi[3][i] = p22;
+      }
     }
     if (out) out->s = s;
     return finish(s, g, gd);
@@ -160,6 +166,19 @@ bool first_crossing(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> a, S
   return false;
 }
 
+// Carries the lane's scratch tangents with the propagator stored in `at`.
+template <class T> void propagate_tangents(LaneBlock<T>& b, const LaneState<T>& at) {
+  const int n = b.n;
+  for (int j = 0; j < b.nt; ++j)
+    for (int i = 0; i < n; ++i) {
+      T& dx = b.tx_scratch[static_cast<size_t>(j) * n + i];
+      T& dv = b.tv_scratch[static_cast<size_t>(j) * n + i];
+      const T a = dx, c = dv;
+      dx = at.phi[0][i] * a + at.phi[1][i] * c;
+      dv = at.phi[2][i] * a + at.phi[3][i] * c;
+    }
+}
+
 // q = sum psi (x' + 2 xi w x) / w^2 in S1, so that Int psi.x dtau over a contact is -(q_out - q_in).
 template <class T> T contact_q(const LaneView<T>& lv, const LaneState<T>& s) {
   const T z = lv.b.xi[1][lv.l];
@@ -202,24 +221,59 @@ void switch_state(const LaneView<T>& lv, LaneState<T>& o, int m, int k, const Ke
     etad[i] = o.v[i] + om * (b.P[from][at] * cp - b.Q[from][at] * sp);
     gd_old += km.psi[from][i] * etad[i];
   }
-  T r = b.g0[0][l], rv = -gd_old; // g0[0] = c
-  for (int p = 0; p < n; ++p) {
-    T e = 0, ed = 0;
-    for (int q = 0; q < n; ++q) {
-      const T t = from == 0 ? km.t01[p * n + q] : km.t01[q * n + p];
-      e += t * eta[q];
-      ed += t * etad[q];
-    }
-    o.x[p] = e, o.v[p] = ed; // mapped eta, eta' (temporarily)
-    r += km.psi[to][p] * e;
-    rv += km.psi[to][p] * ed;
-  }
+  // Linear part of the switch map R: d eta+ = P T d eta-, d eta'+ = P T d eta'- + psi_to (psi_from . d eta'-) / |psi_to|^2,
+  // with P the projection that removes psi_to; the map itself adds the affine parts that set g = 0, g' = g'-.
   const T inv = km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0);
+  auto map = [&](const T* a, const T* ad, T* out, T* outd) {
+    T r = 0, rv = 0, gd = 0;
+    for (int p = 0; p < n; ++p) {
+      T e = 0, ed = 0;
+      for (int q = 0; q < n; ++q) {
+        const T t = from == 0 ? km.t01[p * n + q] : km.t01[q * n + p];
+        e += t * a[q];
+        ed += t * ad[q];
+      }
+      out[p] = e, outd[p] = ed;
+      r += km.psi[to][p] * e;
+      rv += km.psi[to][p] * ed;
+      gd += km.psi[from][p] * ad[p];
+    }
+    for (int i = 0; i < n; ++i) out[i] -= r * inv * km.psi[to][i], outd[i] -= (rv - gd) * inv * km.psi[to][i];
+  };
+  // Vector field (eta', eta'') of a state at this instant.
+  auto field = [&](int s, const T* e, const T* ed, T* acc) {
+    for (int i = 0; i < n; ++i) {
+      const size_t at = static_cast<size_t>(i) * W + l;
+      const T w = km.w[s][i];
+      acc[i] = -2 * b.xi[s][l] * w * ed[i] - w * w * (e[i] - b.eta_c[s][at]) + b.F[s][at] * sp;
+    }
+  };
+  T eta_new[kMaxModes], etad_new[kMaxModes];
+  map(eta, etad, eta_new, etad_new);
+  const T c = b.g0[0][l]; // g0 of S0 is the clearance
+  for (int i = 0; i < n; ++i) eta_new[i] -= c * inv * km.psi[to][i];
+  if (b.nt > 0) { // saltation: d z+ = R d z- + (R F- - F+) dt, dt = -(psi_from . d eta-) / g'-
+    T acc_old[kMaxModes], rf[kMaxModes], rfd[kMaxModes], acc_new[kMaxModes], mx[kMaxModes], mv[kMaxModes];
+    field(from, eta, etad, acc_old);
+    map(etad, acc_old, rf, rfd);
+    field(to, eta_new, etad_new, acc_new);
+    for (int j = 0; j < b.nt; ++j) {
+      T* dx = b.tx_scratch.data() + static_cast<size_t>(j) * n;
+      T* dv = b.tv_scratch.data() + static_cast<size_t>(j) * n;
+      T gn = 0;
+      for (int i = 0; i < n; ++i) gn += km.psi[from][i] * dx[i];
+      const T dt = gd_old != 0 ? -gn / gd_old : T(0);
+      map(dx, dv, mx, mv);
+      for (int i = 0; i < n; ++i) {
+        dx[i] = mx[i] + (rf[i] - etad_new[i]) * dt;
+        dv[i] = mv[i] + (rfd[i] - acc_new[i]) * dt;
+      }
+    }
+  }
   for (int i = 0; i < n; ++i) {
     const size_t at = static_cast<size_t>(i) * W + l;
-    const T e = o.x[i] - r * inv * km.psi[to][i], ed = o.v[i] - rv * inv * km.psi[to][i];
-    o.x[i] = e - (b.P[to][at] * sp + b.Q[to][at] * cp + b.eta_c[to][at]);
-    o.v[i] = ed - om * (b.P[to][at] * cp - b.Q[to][at] * sp);
+    o.x[i] = eta_new[i] - (b.P[to][at] * sp + b.Q[to][at] * cp + b.eta_c[to][at]);
+    o.v[i] = etad_new[i] - om * (b.P[to][at] * cp - b.Q[to][at] * sp);
   }
   b.enter_state(km, l, to, o.x, o.v, 1);
   ++b.switches[l];
@@ -259,6 +313,14 @@ void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k,
     o.x[i] = xr[i * W], o.v[i] = vr[i * W];
     end.x[i] = xw[i * W], end.v[i] = vw[i * W];
   }
+  const size_t nw = static_cast<size_t>(n) * W;
+  const T* txr = b.tx_read(flip) + l;
+  const T* tvr = b.tv_read(flip) + l;
+  for (int j = 0; j < b.nt; ++j)
+    for (int i = 0; i < n; ++i) {
+      b.tx_scratch[static_cast<size_t>(j) * n + i] = txr[j * nw + i * W];
+      b.tv_scratch[static_cast<size_t>(j) * n + i] = tvr[j * nw + i * W];
+    }
   end.s = h;
   Sample<T> f0 = lv.at_origin(o), f1 = lv.at_origin(end);
   bool moved = false;
@@ -271,6 +333,7 @@ void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k,
       return;
     }
     o = at;
+    propagate_tangents(b, at);
     switch_state(lv, o, m, k, cfg);
     f0 = lv.at_origin(o);
     f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
@@ -280,6 +343,14 @@ void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k,
   if (!std::isfinite(f1.f)) b.status[l] = kLaneNonFinite;
   if (!moved) return;
   for (int i = 0; i < n; ++i) xw[i * W] = end.x[i], vw[i * W] = end.v[i];
+  propagate_tangents(b, end);
+  T* txw = b.tx_write(flip) + l;
+  T* tvw = b.tv_write(flip) + l;
+  for (int j = 0; j < b.nt; ++j)
+    for (int i = 0; i < n; ++i) {
+      txw[j * nw + i * W] = b.tx_scratch[static_cast<size_t>(j) * n + i];
+      tvw[j * nw + i * W] = b.tv_scratch[static_cast<size_t>(j) * n + i];
+    }
   b.fprev[l] = f1.f;
 }
 

@@ -48,7 +48,7 @@ Trace run_trace(const ModalModel& model, const LaneSpec& lane, const KernelConfi
   const kernel::KernelModel<double> km = kernel::make_kernel_model<double>(model);
   const kernel::PhaseTable<double> ph(cfg.steps_per_period);
   kernel::LaneBlock<double> b;
-  b.init(km, &lane, 1, 1, cfg);
+  b.init(km, &lane, nullptr, 1, 1, cfg);
   std::vector<kernel::SwitchRecord> log;
   b.switch_log = &log;
   Trace tr;
