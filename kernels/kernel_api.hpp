@@ -76,6 +76,9 @@ struct LaneResults {
   std::vector<int32_t> strobe_state;
 };
 
+/// Appends the lanes of `part` after those of `all` (CSR offsets shifted).
+void append_results(LaneResults& all, const LaneResults& part);
+
 /// Advances every lane through transient + record periods from rest (or from `starts`); fills `out`.
 void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
                Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts = nullptr);

@@ -155,6 +155,24 @@ std::string target_name(Target target) {
   }
 }
 
+void append_results(LaneResults& all, const LaneResults& part) {
+  if (all.offsets.empty()) all.offsets.push_back(0);
+  const int64_t base = all.offsets.back();
+  for (size_t l = 1; l < part.offsets.size(); ++l) all.offsets.push_back(base + part.offsets[l]);
+  auto cat = [](auto& a, const auto& b) { a.insert(a.end(), b.begin(), b.end()); };
+  cat(all.impacts, part.impacts);
+  cat(all.status, part.status);
+  cat(all.switches, part.switches);
+  cat(all.final_state, part.final_state);
+  cat(all.final_eta, part.final_eta);
+  cat(all.final_eta_dot, part.final_eta_dot);
+  cat(all.lyapunov, part.lyapunov);
+  cat(all.lyapunov_err, part.lyapunov_err);
+  cat(all.tangent, part.tangent);
+  cat(all.strobe, part.strobe);
+  cat(all.strobe_state, part.strobe_state);
+}
+
 void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
                Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts) {
   if (starts && starts->size() != lanes.size()) throw std::invalid_argument("run_lanes: one start per lane");

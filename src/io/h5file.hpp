@@ -59,6 +59,8 @@ public:
   /// Writes a 1-D int64 dataset.
   void write_vector(const std::string& name, std::span<const std::int64_t> v, const Chunking& layout = {});
 
+  /// Writes a 1-D dataset of variable-length UTF-8 strings.
+  void write_strings(const std::string& name, const std::vector<std::string>& v);
   /// Writes a rows x cols double dataset from row-major values.
   void write_matrix(const std::string& name, std::span<const double> v, std::size_t rows, std::size_t cols);
   /// Writes a rows x cols float dataset from row-major values.

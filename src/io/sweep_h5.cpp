@@ -4,6 +4,51 @@
 
 namespace vs {
 
+namespace {
+
+void write_analysis(H5Writer& w, const std::vector<LaneAnalysis>& a, const std::vector<Band>& bands,
+                    const AnalysisConfig& cfg) {
+  std::vector<int32_t> period, q, code, bif;
+  std::vector<double> lyap, lerr, fmax, farg, lben;
+  std::vector<std::string> label;
+  for (const LaneAnalysis& x : a) {
+    period.push_back(x.period), q.push_back(x.impacts_per_cycle), code.push_back(x.label_code);
+    bif.push_back(x.bifurcation), lyap.push_back(x.lyapunov), lerr.push_back(x.lyapunov_err);
+    fmax.push_back(x.floquet_max), farg.push_back(x.floquet_arg), label.push_back(x.label);
+    lben.push_back(x.lyapunov_benettin);
+  }
+  w.write_vector("/period", std::span<const int32_t>(period));
+  w.write_vector("/impacts_per_cycle", std::span<const int32_t>(q));
+  w.write_vector("/label_code", std::span<const int32_t>(code));
+  w.write_strings("/label", label);
+  w.write_vector("/lyapunov_max", std::span<const double>(lyap));
+  w.write_vector("/lyapunov_err", std::span<const double>(lerr));
+  w.write_vector("/lyapunov_benettin", std::span<const double>(lben));
+  w.write_vector("/floquet_max", std::span<const double>(fmax));
+  w.write_vector("/floquet_arg", std::span<const double>(farg));
+  w.write_vector("/bifurcation_flag", std::span<const int32_t>(bif));
+  std::vector<double> lo, hi;
+  std::vector<int32_t> bcode, bp, bq, bn;
+  std::vector<std::string> blabel;
+  for (const Band& b : bands) {
+    lo.push_back(b.omega_lo), hi.push_back(b.omega_hi), bcode.push_back(b.label_code), bp.push_back(b.period);
+    bq.push_back(b.impacts), bn.push_back(b.lanes), blabel.push_back(b.label);
+  }
+  w.write_vector("/bands/omega_lo", std::span<const double>(lo));
+  w.write_vector("/bands/omega_hi", std::span<const double>(hi));
+  w.write_vector("/bands/label_code", std::span<const int32_t>(bcode));
+  w.write_vector("/bands/period", std::span<const int32_t>(bp));
+  w.write_vector("/bands/impacts_per_cycle", std::span<const int32_t>(bq));
+  w.write_vector("/bands/lanes", std::span<const int32_t>(bn));
+  w.write_strings("/bands/label", blabel);
+  w.set_int_attr("/", "analysis_pmax", cfg.pmax);
+  w.set_double_attr("/", "analysis_period_tol", cfg.period_tol);
+  w.set_double_attr("/", "analysis_chaos_sigma", cfg.chaos_sigma);
+  w.set_double_attr("/", "analysis_chaos_floor", cfg.chaos_floor);
+}
+
+} // namespace
+
 void write_sweep_h5(const std::string& path, const ModalModel& model, const SweepSpec& spec,
                     const SweepResult& result, const SweepMeta& meta) {
   H5Writer w(path);
@@ -18,6 +63,7 @@ void write_sweep_h5(const std::string& path, const ModalModel& model, const Swee
   w.write_vector("/impacts/duration_star", std::span<const double>(d), big);
   w.write_vector("/lane_status", std::span<const int32_t>(result.lanes.status));
   w.write_vector("/switches", std::span<const int64_t>(result.lanes.switches));
+  if (meta.analysis) write_analysis(w, *meta.analysis, *meta.bands, meta.analysis_config);
   w.set_double_attr("/", "omega1_rad_s", model.omega1);
   w.set_double_attr("/", "k_b", model.k_b);
   w.set_double_attr("/", "L", model.L);

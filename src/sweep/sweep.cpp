@@ -84,11 +84,7 @@ SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lane
     const std::vector<LaneSpec> chunk(lanes.begin() + first, lanes.begin() + last);
     LaneResults part;
     run_lanes(model, chunk, spec.kernel, spec.precision, spec.target, part);
-    const int64_t base = r.lanes.offsets.back();
-    for (size_t l = 1; l < part.offsets.size(); ++l) r.lanes.offsets.push_back(base + part.offsets[l]);
-    r.lanes.impacts.insert(r.lanes.impacts.end(), part.impacts.begin(), part.impacts.end());
-    r.lanes.status.insert(r.lanes.status.end(), part.status.begin(), part.status.end());
-    r.lanes.switches.insert(r.lanes.switches.end(), part.switches.begin(), part.switches.end());
+    append_results(r.lanes, part);
     r.lanes_done = last;
     if (progress) progress(last, n, elapsed());
   }
