@@ -6,7 +6,9 @@
 #include "io/h5file.hpp"
 #include "io/sweep_h5.hpp"
 #include "model/param_input.hpp"
+#include "model/params.hpp"
 #include "sweep/analysis.hpp"
+#include "sweep/multistart.hpp"
 #include "sweep/sweep.hpp"
 
 #include <cstdio>
@@ -22,7 +24,48 @@ struct SweepOptions {
   std::string omega, omega_list, out;
   bool quiet = false, analyze = false;
   AnalysisConfig analysis;
+  int starts = 1;
+  uint64_t seed = 1;
+  double spread = 3;
+  std::string continuation, chain;
 };
+
+/// Lane-level parameter that --chain varies, and its values.
+struct Chain {
+  std::string key;
+  std::vector<double> values;
+};
+
+Chain parse_chain(const std::string& text) {
+  Chain c;
+  if (text.empty()) return c;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw UsageError("--chain = '" + text + "': expected KEY=v1,v2,...");
+  c.key = text.substr(0, eq);
+  static const char* keys[] = {"damping.xi0", "damping.xi1", "contact.c", "excitation.accel", "excitation.disp"};
+  bool known = false;
+  for (const char* k : keys) known |= c.key == k;
+  if (!known)
+    throw UsageError("--chain key '" + c.key +
+                     "': must be one of damping.xi0, damping.xi1, contact.c, excitation.accel, excitation.disp");
+  try {
+    c.values = parse_omega_list(text.substr(eq + 1));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--chain: ") + e.what());
+  }
+  return c;
+}
+
+/// The parameter set of chain value v (validated like any other input).
+Params chain_params(Params p, const Chain& c, double v) {
+  if (c.key == "damping.xi0") p.damping.xi0 = v;
+  if (c.key == "damping.xi1") p.damping.xi1 = v;
+  if (c.key == "contact.c") p.contact.c = v;
+  if (c.key == "excitation.accel") p.excitation = {AmplitudeKind::Acceleration, v};
+  if (c.key == "excitation.disp") p.excitation = {AmplitudeKind::Displacement, v};
+  validate(p);
+  return p;
+}
 
 void print_bands(const std::vector<Band>& bands) {
   std::printf("%12s %12s %7s  %s\n", "omega* from", "to", "lanes", "response");
@@ -64,6 +107,12 @@ Command add_sweep_command(CLI::App& app) {
   sub->add_flag("--analyze", opt->analyze, "classify every lane (period, Lyapunov, Floquet) and print the bands");
   sub->add_option("--pmax", opt->analysis.pmax, "longest period searched by --analyze (default 64)");
   sub->add_option("--period-tol", opt->analysis.period_tol, "relative repeat tolerance of --analyze (default 1e-6)");
+  sub->add_option("--starts", opt->starts, "initial conditions per frequency: rest plus seeded random states");
+  sub->add_option("--seed", opt->seed, "seed of the random starts (default 1)");
+  sub->add_option("--spread", opt->spread, "random starts up to this many times the linear response (default 3)");
+  sub->add_option("--continuation", opt->continuation, "up or down: each frequency starts from the previous one's end");
+  sub->add_option("--chain", opt->chain,
+                  "KEY=v1,v2,...: one set of lanes per value of damping.xi0|xi1, contact.c, excitation.accel|disp");
   return {sub, [opt]() {
             const Params p = opt->params.load();
             SweepSpec spec = opt->run.spec();
@@ -74,27 +123,74 @@ Command add_sweep_command(CLI::App& app) {
               throw UsageError("--period-tol must be in (0, 1)");
             if (opt->analyze) spec.kernel = analysis_kernel(spec.kernel, opt->analysis);
             check_writable(opt->out);
+            if (opt->starts < 1 || opt->starts > 4096)
+              throw UsageError("--starts = " + std::to_string(opt->starts) + ": must be in [1, 4096]");
+            if (!(opt->spread > 0 && opt->spread <= 100)) throw UsageError("--spread must be in (0, 100]");
+            if (!opt->continuation.empty() && opt->continuation != "up" && opt->continuation != "down")
+              throw UsageError("--continuation = " + opt->continuation + ": must be up or down");
+            const Chain chain = parse_chain(opt->chain);
+            const std::vector<double> chain_values = chain.values.empty() ? std::vector<double>{0} : chain.values;
+            std::vector<Params> chain_sets;
+            for (double v : chain_values) chain_sets.push_back(chain.key.empty() ? p : chain_params(p, chain, v));
             const ModalSource src = opt->run.modal(p);
-            const std::vector<LaneSpec> lanes = lanes_for(p, src.model.omega1, spec.omega_star);
+            // Lane (c, k, i) = chain value c, start k, frequency i is lane (c * K + k) * n + i.
+            const std::vector<double> grid = spec.omega_star;
+            const int n = static_cast<int>(grid.size()), K = opt->starts, C = static_cast<int>(chain_sets.size());
+            std::vector<LaneSpec> lanes;
+            std::vector<LaneStart> starts;
+            std::vector<int32_t> chain_index, start_index, freq_index;
+            spec.omega_star.clear();
+            for (int c = 0; c < C; ++c)
+              for (int k = 0; k < K; ++k) {
+                const std::vector<LaneSpec> row = lanes_for(chain_sets[c], src.model.omega1, grid);
+                for (int i = 0; i < n; ++i) {
+                  lanes.push_back(row[i]);
+                  starts.push_back(random_start(src.model, row[i], opt->seed, i, k, opt->spread));
+                  spec.omega_star.push_back(grid[i]);
+                  chain_index.push_back(c), start_index.push_back(k), freq_index.push_back(i);
+                }
+              }
             install_stop_handlers();
             ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
-            const SweepResult r = run_sweep(src.model, lanes, spec, stop_requested(),
-                                            [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); });
+            const ProgressFn progress = [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); };
+            const SweepResult r =
+                opt->continuation.empty()
+                    ? run_sweep(src.model, lanes, spec, stop_requested(), progress, K > 1 ? &starts : nullptr)
+                    : run_continuation(src.model, lanes, C * K, opt->continuation == "up", spec, stop_requested(),
+                                       progress, K > 1 ? &starts : nullptr);
             bar.finish();
             SweepMeta meta;
             meta.params_toml = to_toml(p);
             meta.modal_source = src.source;
+            meta.layout = {C, K, n, chain.key, chain.values, chain_index, start_index, freq_index, opt->continuation};
             std::vector<LaneAnalysis> classes;
             std::vector<Band> bands;
+            MultiStart multi;
             if (opt->analyze && r.complete) {
               classes = analyze_lanes(src.model, lanes, spec, r, opt->analysis);
-              bands = band_summary(spec.omega_star, classes);
+              bands = band_summary(grid, std::vector<LaneAnalysis>(classes.begin(), classes.begin() + n));
               meta.analysis = &classes;
               meta.bands = &bands;
               meta.analysis_config = opt->analysis;
+              if (K > 1) {
+                std::vector<std::vector<int>> groups;
+                for (int c = 0; c < C; ++c)
+                  for (int i = 0; i < n; ++i) {
+                    groups.emplace_back();
+                    for (int k = 0; k < K; ++k) groups.back().push_back((c * K + k) * n + i);
+                  }
+                multi = group_attractors(src.model, r.lanes, classes, groups, spec.kernel.strobe, opt->analysis);
+                meta.multistart = &multi;
+              }
             }
             write_sweep_h5(opt->out, src.model, spec, r, meta);
             if (meta.analysis) print_bands(bands);
+            if (meta.multistart) {
+              int multi_count = 0;
+              for (int32_t a : multi.attractor_count) multi_count += a > 1;
+              std::printf("%d of %zu frequencies have coexisting attractors (/starts)\n", multi_count,
+                          multi.attractor_count.size());
+            }
             int64_t failed = 0;
             for (int32_t s : r.lanes.status) failed += s != kLaneOk && s != kLaneNotRun;
             if (!opt->quiet)

@@ -64,6 +64,25 @@ void write_sweep_h5(const std::string& path, const ModalModel& model, const Swee
   w.write_vector("/lane_status", std::span<const int32_t>(result.lanes.status));
   w.write_vector("/switches", std::span<const int64_t>(result.lanes.switches));
   if (meta.analysis) write_analysis(w, *meta.analysis, *meta.bands, meta.analysis_config);
+  const LaneLayout& lay = meta.layout;
+  if (!lay.chain_index.empty()) {
+    w.write_vector("/lanes/chain_index", std::span<const int32_t>(lay.chain_index));
+    w.write_vector("/lanes/start_index", std::span<const int32_t>(lay.start_index));
+    w.write_vector("/lanes/frequency_index", std::span<const int32_t>(lay.frequency_index));
+  }
+  w.set_int_attr("/", "chains", lay.chains);
+  w.set_int_attr("/", "starts", lay.starts);
+  w.set_int_attr("/", "frequencies", lay.frequencies);
+  w.set_string_attr("/", "continuation", lay.continuation);
+  if (!lay.chain_key.empty()) {
+    w.set_string_attr("/", "chain_key", lay.chain_key);
+    w.write_vector("/lanes/chain_values", std::span<const double>(lay.chain_values));
+  }
+  if (meta.multistart) {
+    w.write_vector("/starts/attractor", std::span<const int32_t>(meta.multistart->attractor));
+    w.write_vector("/starts/basin_fraction", std::span<const double>(meta.multistart->basin_fraction));
+    w.write_vector("/starts/attractor_count", std::span<const int32_t>(meta.multistart->attractor_count));
+  }
   w.set_double_attr("/", "omega1_rad_s", model.omega1);
   w.set_double_attr("/", "k_b", model.k_b);
   w.set_double_attr("/", "L", model.L);

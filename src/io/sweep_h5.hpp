@@ -3,14 +3,26 @@
 
 #include "model/modal_model.hpp"
 #include "sweep/analysis.hpp"
+#include "sweep/multistart.hpp"
 #include "sweep/sweep.hpp"
 
 #include <string>
 
 namespace vs {
 
+/// How lanes are laid out: lane (c, k, i) = (chain value c, start k, frequency i) is lane (c * starts + k) * n + i.
+struct LaneLayout {
+  int chains = 1, starts = 1, frequencies = 0;
+  std::string chain_key;
+  std::vector<double> chain_values;
+  std::vector<int32_t> chain_index, start_index, frequency_index;
+  std::string continuation; ///< "", "up" or "down"
+};
+
 /// What the sweep file records about the run besides the lanes.
 struct SweepMeta {
+  LaneLayout layout;
+  const MultiStart* multistart = nullptr;
   std::string params_toml;
   std::string modal_source;                         ///< "exact" or the modal file it was read from
   const std::vector<LaneAnalysis>* analysis = nullptr; ///< per-lane classification, if --analyze

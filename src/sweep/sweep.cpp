@@ -34,6 +34,38 @@ std::vector<std::string> split(const std::string& s, char sep) {
 // Lanes per kernel call: small enough for prompt progress and interruption, large enough for both threads.
 constexpr int64_t kChunkLanes = 512;
 
+// Pads the results of an interrupted run with lanes marked not run.
+void finish(SweepResult& r, int64_t n, int N, const KernelConfig& cfg) {
+  const auto done = static_cast<int64_t>(r.lanes.status.size());
+  r.complete = done == n;
+  r.lanes.offsets.resize(n + 1, r.lanes.offsets.back());
+  r.lanes.status.resize(n, kLaneNotRun);
+  r.lanes.switches.resize(n, 0);
+  r.lanes.final_state.resize(n, 0);
+  r.lanes.final_eta.resize(n * N, 0);
+  r.lanes.final_eta_dot.resize(n * N, 0);
+  if (cfg.tangents == 1) r.lanes.lyapunov.resize(n, 0), r.lanes.lyapunov_err.resize(n, 0);
+  r.lanes.strobe.resize(static_cast<size_t>(n) * cfg.strobe * 2 * N, 0);
+  r.lanes.strobe_state.resize(static_cast<size_t>(n) * cfg.strobe, 0);
+}
+
+// Lane c of a results set, as a one-lane results set.
+LaneResults lane_of(const LaneResults& r, int c, int N, const KernelConfig& cfg) {
+  LaneResults o;
+  o.offsets = {0, r.offsets[c + 1] - r.offsets[c]};
+  o.impacts.assign(r.impacts.begin() + r.offsets[c], r.impacts.begin() + r.offsets[c + 1]);
+  o.status = {r.status[c]};
+  o.switches = {r.switches[c]};
+  o.final_state = {r.final_state[c]};
+  o.final_eta.assign(r.final_eta.begin() + c * N, r.final_eta.begin() + (c + 1) * N);
+  o.final_eta_dot.assign(r.final_eta_dot.begin() + c * N, r.final_eta_dot.begin() + (c + 1) * N);
+  if (cfg.tangents == 1) o.lyapunov = {r.lyapunov[c]}, o.lyapunov_err = {r.lyapunov_err[c]};
+  const size_t sn = static_cast<size_t>(cfg.strobe) * 2 * N;
+  o.strobe.assign(r.strobe.begin() + c * sn, r.strobe.begin() + (c + 1) * sn);
+  o.strobe_state.assign(r.strobe_state.begin() + c * cfg.strobe, r.strobe_state.begin() + (c + 1) * cfg.strobe);
+  return o;
+}
+
 } // namespace
 
 std::vector<double> parse_omega_grid(const std::string& text) {
@@ -72,7 +104,8 @@ std::vector<LaneSpec> lanes_for(const Params& p, double omega1, const std::vecto
 }
 
 SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
-                      const std::atomic<bool>& stop, const ProgressFn& progress) {
+                      const std::atomic<bool>& stop, const ProgressFn& progress,
+                      const std::vector<LaneStart>* starts) {
   if (spec.threads > 0) omp_set_num_threads(spec.threads);
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -82,18 +115,73 @@ SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lane
   for (int64_t first = 0; first < n && !stop.load(); first += kChunkLanes) {
     const int64_t last = std::min(n, first + kChunkLanes);
     const std::vector<LaneSpec> chunk(lanes.begin() + first, lanes.begin() + last);
+    std::vector<LaneStart> chunk_starts;
+    if (starts) chunk_starts.assign(starts->begin() + first, starts->begin() + last);
     LaneResults part;
-    run_lanes(model, chunk, spec.kernel, spec.precision, spec.target, part);
+    run_lanes(model, chunk, spec.kernel, spec.precision, spec.target, part, starts ? &chunk_starts : nullptr);
     append_results(r.lanes, part);
     r.lanes_done = last;
     if (progress) progress(last, n, elapsed());
   }
-  r.complete = r.lanes_done == n;
-  r.lanes.offsets.resize(n + 1, r.lanes.offsets.back());
-  r.lanes.status.resize(n, kLaneNotRun);
-  r.lanes.switches.resize(n, 0);
+  finish(r, n, model.modes, spec.kernel);
   r.seconds = elapsed();
   return r;
+}
+
+SweepResult run_continuation(const ModalModel& model, const std::vector<LaneSpec>& lanes, int chains, bool up,
+                             const SweepSpec& spec, const std::atomic<bool>& stop, const ProgressFn& progress,
+                             const std::vector<LaneStart>* first) {
+  if (spec.threads > 0) omp_set_num_threads(spec.threads);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const int64_t n = static_cast<int64_t>(lanes.size()), steps = n / chains;
+  const int N = model.modes;
+  std::vector<int64_t> order(steps);
+  for (int64_t i = 0; i < steps; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) {
+    return up ? lanes[a].omega_star < lanes[b].omega_star : lanes[a].omega_star > lanes[b].omega_star;
+  });
+  std::vector<LaneResults> per_step(steps);
+  std::vector<LaneStart> carry;
+  if (first)
+    for (int c = 0; c < chains; ++c) carry.push_back((*first)[c * steps + order[0]]);
+  int64_t done = 0;
+  for (int64_t s = 0; s < steps && !stop.load(); ++s) {
+    const int64_t i = order[s];
+    std::vector<LaneSpec> step_lanes;
+    for (int c = 0; c < chains; ++c) step_lanes.push_back(lanes[c * steps + i]);
+    LaneResults& r = per_step[i];
+    run_lanes(model, step_lanes, spec.kernel, spec.precision, spec.target, r, carry.empty() ? nullptr : &carry);
+    carry.assign(chains, LaneStart{});
+    for (int c = 0; c < chains; ++c) {
+      carry[c].state = r.final_state[c];
+      carry[c].eta.assign(r.final_eta.begin() + c * N, r.final_eta.begin() + (c + 1) * N);
+      carry[c].eta_dot.assign(r.final_eta_dot.begin() + c * N, r.final_eta_dot.begin() + (c + 1) * N);
+    }
+    done += chains;
+    if (progress) progress(done, n, elapsed());
+  }
+  // Back to lane order (chain-major), one lane at a time; lanes never reached stay "not run".
+  SweepResult out;
+  out.lanes.offsets.assign(1, 0);
+  out.lanes_done = done;
+  bool all = true;
+  for (int c = 0; c < chains && all; ++c)
+    for (int64_t i = 0; i < steps; ++i) {
+      if (per_step[i].status.empty()) {
+        all = false;
+        break;
+      }
+      append_results(out.lanes, lane_of(per_step[i], c, N, spec.kernel));
+    }
+  if (!all) { // interrupted: keep nothing partial in the middle of the lane order
+    out.lanes = LaneResults{};
+    out.lanes.offsets.assign(1, 0);
+    out.lanes_done = 0;
+  }
+  finish(out, n, N, spec.kernel);
+  out.seconds = elapsed();
+  return out;
 }
 
 } // namespace vs

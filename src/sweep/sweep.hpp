@@ -42,8 +42,18 @@ std::vector<double> parse_omega_list(const std::string& text);
 /// turned into A = e0 omega^2), damping and clearance.
 std::vector<LaneSpec> lanes_for(const Params& p, double omega1, const std::vector<double>& omega_star);
 
-/// Runs every lane; stops between chunks when `stop` becomes true, keeping what finished.
+/// Runs every lane (from rest, or from `starts`); stops between chunks when `stop` becomes true, keeping what
+/// finished.
 SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
-                      const std::atomic<bool>& stop, const ProgressFn& progress);
+                      const std::atomic<bool>& stop, const ProgressFn& progress,
+                      const std::vector<LaneStart>* starts = nullptr);
+
+/// Stepped-sine continuation: `chains` independent chains, each over `steps` frequencies; lane (c, i) is
+/// lanes[c * steps + i], and step i of every chain starts from the final state of step i - 1 (visited in
+/// ascending omega* for up, descending for down; the first step from its lane's entry of `first`, or rest). One kernel call per step
+/// advances all chains together, so the SIMD width is used by the chains.
+SweepResult run_continuation(const ModalModel& model, const std::vector<LaneSpec>& lanes, int chains, bool up,
+                             const SweepSpec& spec, const std::atomic<bool>& stop, const ProgressFn& progress,
+                             const std::vector<LaneStart>* first = nullptr);
 
 } // namespace vs
