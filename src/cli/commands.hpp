@@ -17,6 +17,9 @@ Command add_modes_command(CLI::App& app);
 /// `vibrosweep sweep`: impacts of every lane of a frequency grid, to HDF5.
 Command add_sweep_command(CLI::App& app);
 
+/// `vibrosweep map`: period, impacts and Lyapunov exponent over (omega*, one parameter), to HDF5.
+Command add_map_command(CLI::App& app);
+
 /// `vibrosweep trace`: one frequency's time history and exact event times, to HDF5.
 Command add_trace_command(CLI::App& app);
 

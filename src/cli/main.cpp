@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", VIBROSWEEP_VERSION);
   const std::vector<vs::cli::Command> commands = {vs::cli::add_modes_command(app), vs::cli::add_sweep_command(app),
-                                                  vs::cli::add_trace_command(app)};
+                                                  vs::cli::add_trace_command(app), vs::cli::add_map_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
