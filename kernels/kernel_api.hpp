@@ -66,6 +66,11 @@ struct LaneResults {
   /// State at the end of the run (a period boundary): [l], [l * N + i].
   std::vector<int32_t> final_state;
   std::vector<double> final_eta, final_eta_dot;
+  /// Smallest |g| (m) at a turning point of the gap that did not switch state, over the record: how close the lane
+  /// came to grazing. +inf when no turning point came within the detector's margin of zero.
+  std::vector<double> approach;
+  /// Amplitude of the gap's linear S0 response at the lane's frequency (m): the scale for `approach`.
+  std::vector<double> gap_scale;
   /// tangents == 1: largest Lyapunov exponent per unit t* over the recorded periods, and the standard error of
   /// its estimate from 8 blocks of the record.
   std::vector<double> lyapunov, lyapunov_err;

@@ -31,6 +31,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
     for (auto* a : {&P[s], &Q[s], &eta_c[s], &F[s]}) a->assign(nm, T(0));
     for (auto* a : {&gs[s], &gc[s], &g0[s], &xi[s]}) a->assign(W, T(0));
   }
+  approach.assign(W, std::numeric_limits<T>::infinity());
   for (auto* a : {&gs_cur, &gc_cur, &g0_cur, &sigma_cur, &margin, &fprev, &curvature, &noise, &omega, &h, &sin_in, &cos_in,
                   &q_in})
     a->assign(W, T(0));

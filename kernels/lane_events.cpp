@@ -287,6 +287,26 @@ void switch_state(const LaneView<T>& lv, LaneState<T>& o, int m, int k, const Ke
   }
 }
 
+// Largest f at an interior turning point in [a, b] (f' > 0 at a, < 0 at b), by Illinois regula falsi on f'.
+template <class T> T turning_max(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b) {
+  Sample<T> best = a.f > b.f ? a : b;
+  for (int it = 0; it < 12; ++it) {
+    T t = a.s + (b.s - a.s) * a.d / (a.d - b.d);
+    if (!(t > a.s && t < b.s)) t = a.s + (b.s - a.s) / 2;
+    const Sample<T> p = lv.evaluate(o, t, nullptr);
+    if (p.f > best.f) best = p;
+    if (p.d > 0) {
+      a = p;
+      b.d /= 2;
+    } else {
+      b = p;
+      a.d /= 2;
+    }
+    if (b.s - a.s <= lv.b.h[lv.l] * T(1e-6)) break;
+  }
+  return best.f;
+}
+
 } // namespace
 
 template <class T> PhaseTable<T>::PhaseTable(int steps_per_period) {
@@ -341,6 +361,8 @@ void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k,
     moved = true;
   }
   if (!std::isfinite(f1.f)) b.status[l] = kLaneNonFinite;
+  if (m >= cfg.transient && f0.d > 0 && f1.d < 0) // a turning point toward a switch that did not happen
+    b.approach[l] = std::min(b.approach[l], -turning_max(lv, o, f0, f1));
   if (!moved) return;
   for (int i = 0; i < n; ++i) xw[i * W] = end.x[i], vw[i * W] = end.v[i];
   propagate_tangents(b, end);

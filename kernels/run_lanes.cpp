@@ -47,6 +47,8 @@ void collect_lane(kernel::LaneBlock<T>& b, int l, int dst, int N, const KernelCo
   out.status[dst] = b.status[l];
   out.switches[dst] = b.switches[l];
   out.final_state[dst] = b.state[l];
+  out.approach[dst] = static_cast<double>(b.approach[l]);
+  out.gap_scale[dst] = std::hypot(static_cast<double>(b.gs[0][l]), static_cast<double>(b.gc[0][l]));
   T eta[kMaxModes], etad[kMaxModes];
   b.physical(l, b.xa.data() + l, b.va.data() + l, T(0), T(1), eta, etad);
   for (int i = 0; i < N; ++i) {
@@ -97,6 +99,8 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
   out.status.assign(n, kLaneOk);
   out.switches.assign(n, 0);
   out.final_state.assign(n, 0);
+  out.approach.assign(n, 0);
+  out.gap_scale.assign(n, 0);
   out.final_eta.assign(static_cast<size_t>(n) * N, 0);
   out.final_eta_dot.assign(static_cast<size_t>(n) * N, 0);
   out.lyapunov.assign(nt == 1 ? n : 0, 0);
@@ -164,6 +168,8 @@ void append_results(LaneResults& all, const LaneResults& part) {
   cat(all.status, part.status);
   cat(all.switches, part.switches);
   cat(all.final_state, part.final_state);
+  cat(all.approach, part.approach);
+  cat(all.gap_scale, part.gap_scale);
   cat(all.final_eta, part.final_eta);
   cat(all.final_eta_dot, part.final_eta_dot);
   cat(all.lyapunov, part.lyapunov);

@@ -9,13 +9,14 @@ namespace {
 void write_analysis(H5Writer& w, const std::vector<LaneAnalysis>& a, const std::vector<Band>& bands,
                     const AnalysisConfig& cfg) {
   std::vector<int32_t> period, q, code, bif;
-  std::vector<double> lyap, lerr, fmax, farg, lben;
+  std::vector<double> lyap, lerr, fmax, farg, lben, graze;
+  std::vector<int32_t> grazing;
   std::vector<std::string> label;
   for (const LaneAnalysis& x : a) {
     period.push_back(x.period), q.push_back(x.impacts_per_cycle), code.push_back(x.label_code);
     bif.push_back(x.bifurcation), lyap.push_back(x.lyapunov), lerr.push_back(x.lyapunov_err);
     fmax.push_back(x.floquet_max), farg.push_back(x.floquet_arg), label.push_back(x.label);
-    lben.push_back(x.lyapunov_benettin);
+    lben.push_back(x.lyapunov_benettin), graze.push_back(x.graze_approach), grazing.push_back(x.grazing);
   }
   w.write_vector("/period", std::span<const int32_t>(period));
   w.write_vector("/impacts_per_cycle", std::span<const int32_t>(q));
@@ -27,6 +28,8 @@ void write_analysis(H5Writer& w, const std::vector<LaneAnalysis>& a, const std::
   w.write_vector("/floquet_max", std::span<const double>(fmax));
   w.write_vector("/floquet_arg", std::span<const double>(farg));
   w.write_vector("/bifurcation_flag", std::span<const int32_t>(bif));
+  w.write_vector("/graze_approach", std::span<const double>(graze));
+  w.write_vector("/grazing_flag", std::span<const int32_t>(grazing));
   std::vector<double> lo, hi;
   std::vector<int32_t> bcode, bp, bq, bn;
   std::vector<std::string> blabel;
@@ -45,6 +48,7 @@ void write_analysis(H5Writer& w, const std::vector<LaneAnalysis>& a, const std::
   w.set_double_attr("/", "analysis_period_tol", cfg.period_tol);
   w.set_double_attr("/", "analysis_chaos_sigma", cfg.chaos_sigma);
   w.set_double_attr("/", "analysis_chaos_floor", cfg.chaos_floor);
+  w.set_double_attr("/", "analysis_graze_tol", cfg.graze_tol);
 }
 
 } // namespace

@@ -108,6 +108,8 @@ std::vector<LaneAnalysis> analyze_lanes(const ModalModel& model, const std::vect
       la.label = label_text(kLabelFailed, 0, 0);
       continue;
     }
+    la.graze_approach = run.lanes.approach[l] / run.lanes.gap_scale[l];
+    la.grazing = la.graze_approach < a.graze_tol;
     la.lyapunov = la.lyapunov_benettin = run.lanes.lyapunov[l];
     la.lyapunov_err = run.lanes.lyapunov_err[l];
     la.period = detect_period(model, run.lanes, l, spec.kernel.strobe, a);

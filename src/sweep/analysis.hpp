@@ -18,6 +18,7 @@ struct AnalysisConfig {
   double chaos_sigma = 5;    ///< chaotic: lyapunov_max > chaos_sigma * its error and > chaos_floor
   double chaos_floor = 1e-4; ///< per unit t*
   double bifurcation_tol = 0.05; ///< flip / fold flag: largest multiplier within this of -1 / +1
+  double graze_tol = 1e-3;       ///< grazing flag: approach / gap scale below this
 };
 
 /// Class of a lane's response.
@@ -42,6 +43,8 @@ struct LaneAnalysis {
   double lyapunov = 0, lyapunov_err = 0; ///< exact from Floquet on periodic lanes, else the Benettin estimate
   double lyapunov_benettin = 0;          ///< finite-time Benettin estimate over the record (every lane)
   double floquet_max = 0, floquet_arg = 0; ///< modulus and argument (rad) of the largest multiplier; 0 if period 0
+  double graze_approach = 0; ///< LaneResults::approach / gap_scale (inf: never near)
+  bool grazing = false;      ///< graze_approach < AnalysisConfig::graze_tol
 };
 
 /// A run of consecutive lanes with the same class.

@@ -42,6 +42,8 @@ void finish(SweepResult& r, int64_t n, int N, const KernelConfig& cfg) {
   r.lanes.status.resize(n, kLaneNotRun);
   r.lanes.switches.resize(n, 0);
   r.lanes.final_state.resize(n, 0);
+  r.lanes.approach.resize(n, 0);
+  r.lanes.gap_scale.resize(n, 0);
   r.lanes.final_eta.resize(n * N, 0);
   r.lanes.final_eta_dot.resize(n * N, 0);
   if (cfg.tangents == 1) r.lanes.lyapunov.resize(n, 0), r.lanes.lyapunov_err.resize(n, 0);
@@ -57,6 +59,8 @@ LaneResults lane_of(const LaneResults& r, int c, int N, const KernelConfig& cfg)
   o.status = {r.status[c]};
   o.switches = {r.switches[c]};
   o.final_state = {r.final_state[c]};
+  o.approach = {r.approach[c]};
+  o.gap_scale = {r.gap_scale[c]};
   o.final_eta.assign(r.final_eta.begin() + c * N, r.final_eta.begin() + (c + 1) * N);
   o.final_eta_dot.assign(r.final_eta_dot.begin() + c * N, r.final_eta_dot.begin() + (c + 1) * N);
   if (cfg.tangents == 1) o.lyapunov = {r.lyapunov[c]}, o.lyapunov_err = {r.lyapunov_err[c]};
