@@ -45,6 +45,12 @@ target_compile_definitions(vibrosweep_tests PRIVATE VIBROSWEEP_CLI="$<TARGET_FIL
 add_dependencies(vibrosweep_tests vibrosweep)
 include(GoogleTest)
 gtest_discover_tests(vibrosweep_tests DISCOVERY_TIMEOUT 60)
+# The plotting tool's tests run the real binary through Debian's python3 (matplotlib, h5py).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME vsplot COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep> MPLBACKEND=Agg
+           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_vsplot.py)
+  set_tests_properties(vsplot PROPERTIES TIMEOUT 300)
+endif()
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
 if(BENCH_SOURCES)
