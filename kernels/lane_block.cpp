@@ -28,7 +28,8 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   phi_cur.assign(4 * nm, T(0));
   for (int s = 0; s < 2; ++s) {
     phi[s].assign(4 * nm, T(0));
-    for (auto* a : {&P[s], &Q[s], &eta_c[s], &F[s]}) a->assign(nm, T(0));
+    for (auto* a : {&P[s], &Q[s], &eta_c[s], &F[s], &zw[s], &wd[s], &zw_wd[s], &inv_wd[s], &w2_wd[s], &two_zw[s], &w2[s]})
+      a->assign(nm, T(0));
     for (auto* a : {&gs[s], &gc[s], &g0[s], &xi[s]}) a->assign(W, T(0));
   }
   approach.assign(W, std::numeric_limits<T>::infinity());
@@ -83,8 +84,15 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
         gsum_s += psi * Pi;
         gsum_c += psi * Qi;
         gsum_0 += psi * ec;
-        // Free damped oscillator over one step.
+        // Free damped oscillator over one step, and its constants for any interval.
         const double zw = z * w, wd = w * std::sqrt(1 - z * z), e = std::exp(-zw * step);
+        this->zw[s][at] = static_cast<T>(zw);
+        this->wd[s][at] = static_cast<T>(wd);
+        zw_wd[s][at] = static_cast<T>(zw / wd);
+        inv_wd[s][at] = static_cast<T>(1 / wd);
+        w2_wd[s][at] = static_cast<T>(w * w / wd);
+        two_zw[s][at] = static_cast<T>(2 * zw);
+        w2[s][at] = static_cast<T>(w * w);
         const double cs = std::cos(wd * step), sn = std::sin(wd * step);
         phi[s][(0 * n + i) * W + l] = static_cast<T>(e * (cs + zw / wd * sn));
         phi[s][(1 * n + i) * W + l] = static_cast<T>(e * sn / wd);

@@ -29,6 +29,9 @@ template <class T> struct LaneBlock {
   aligned_vector<T> phi_cur, psi_cur;
   // Per state: step propagator, particular solution P sin + Q cos + eta_c, modal force amplitude F.
   aligned_vector<T> phi[2], P[2], Q[2], eta_c[2], F[2];
+  // Per state, per mode: constants of the exact propagator over any interval (zeta w, w_d, zeta w / w_d, 1 / w_d,
+  // w^2 / w_d, 2 zeta w, w^2).
+  aligned_vector<T> zw[2], wd[2], zw_wd[2], inv_wd[2], w2_wd[2], two_zw[2], w2[2];
   // Tangent vectors [j][mode][lane], double-buffered like x; scratch for the event code of one lane.
   int nt = 0;
   aligned_vector<T> txa, tva, txb, tvb;

@@ -2,6 +2,8 @@
 
 #include "model/params.hpp"
 
+#include <xsimd/xsimd.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,6 +16,27 @@ namespace {
 constexpr int kMaxEventsPerStep = 64;
 constexpr int kStackDepth = 64;
 
+/// Mode arrays padded to whole SSE2 batches.
+constexpr int kModeSlots = (kMaxModes + 3) / 4 * 4;
+
+/// exp(decay[i]) and sin, cos(angle[i]) for i < n, evaluated in double SSE2 batches (the x86-64 baseline) and
+/// rounded to T; entries up to the next whole batch are computed too and ignored.
+template <class T> void exp_sincos(T* decay, T* angle, int n, T* e, T* s, T* c) {
+  using B = xsimd::batch<double, xsimd::sse2>;
+  constexpr int w = static_cast<int>(B::size);
+  for (int i = n; i % w != 0; ++i) decay[i] = angle[i] = 0;
+  for (int i = 0; i < n; i += w) {
+    alignas(16) double d[w], a[w], eo[w], so[w], co[w];
+    for (int k = 0; k < w; ++k) d[k] = decay[i + k], a[k] = angle[i + k];
+    xsimd::exp(B::load_aligned(d)).store_aligned(eo);
+    const auto [bs, bc] = xsimd::sincos(B::load_aligned(a));
+    bs.store_aligned(so);
+    bc.store_aligned(co);
+    for (int k = 0; k < w; ++k)
+      e[i + k] = static_cast<T>(eo[k]), s[i + k] = static_cast<T>(so[k]), c[i + k] = static_cast<T>(co[k]);
+  }
+}
+
 /// A lane's homogeneous state at offset s from the step start, and the propagator (p11, p12, p21, p22 per mode)
 /// that carried it there from the origin it was evaluated from.
 template <class T> struct LaneState {
@@ -24,7 +47,7 @@ template <class T> struct LaneState {
 
 /// f = sigma g and f' at one offset.
 template <class T> struct Sample {
-  T s, f, d;
+  T s, f, d, dd; ///< offset, f, f', f''
 };
 
 /// Everything about lane l that the scalar event code reads, gathered once per call.
@@ -46,43 +69,56 @@ template <class T> struct LaneView {
 
   // f and f' at the origin's own time (no propagation).
   Sample<T> at_origin(const LaneState<T>& o) const {
-    T g = 0, gd = 0;
+    const int j = st();
+    T g = 0, gd = 0, gdd = 0;
     for (int i = 0; i < n; ++i) {
-      g += km.psi[st()][i] * o.x[i];
-      gd += km.psi[st()][i] * o.v[i];
+      const size_t at = static_cast<size_t>(i) * W + l;
+      g += km.psi[j][i] * o.x[i];
+      gd += km.psi[j][i] * o.v[i];
+      gdd -= km.psi[j][i] * (b.two_zw[j][at] * o.v[i] + b.w2[j][at] * o.x[i]);
     }
-    return finish(o.s, g, gd);
+    return finish(o.s, g, gd, gdd);
   }
 
   // f and f' at offset s, propagating exactly from the origin; the state there goes to `out` if given.
   Sample<T> evaluate(const LaneState<T>& o, T s, LaneState<T>* out) const {
     const int j = st();
-    const T z = b.xi[j][l], dt = s - o.s, rz = std::sqrt(1 - z * z);
-    T g = 0, gd = 0;
+    const T dt = s - o.s;
+    alignas(16) T decay[kModeSlots], angle[kModeSlots], ex[kModeSlots], sn_[kModeSlots], cs_[kModeSlots];
     for (int i = 0; i < n; ++i) {
-      const T w = km.w[j][i], zw = z * w, wd = w * rz;
-      const T e = std::exp(-zw * dt), c = std::cos(wd * dt), sn = std::sin(wd * dt);
-      const T p11 = e * (c + zw / wd * sn), p12 = e * sn / wd, p21 = -e * w * w / wd * sn, p22 = e * (c - zw / wd * sn);
+      const size_t at = static_cast<size_t>(i) * W + l;
+      decay[i] = -b.zw[j][at] * dt;
+      angle[i] = b.wd[j][at] * dt;
+    }
+    exp_sincos(decay, angle, n, ex, sn_, cs_);
+    T g = 0, gd = 0, gdd = 0;
+    for (int i = 0; i < n; ++i) {
+      const size_t at = static_cast<size_t>(i) * W + l;
+      const T e = ex[i], c = cs_[i], sn = sn_[i];
+      const T es = e * sn, ez = es * b.zw_wd[j][at];
+      const T p11 = e * c + ez, p12 = es * b.inv_wd[j][at], p21 = -es * b.w2_wd[j][at], p22 = e * c - ez;
       const T x = p11 * o.x[i] + p12 * o.v[i];
       const T v = p21 * o.x[i] + p22 * o.v[i];
       g += km.psi[j][i] * x;
       gd += km.psi[j][i] * v;
+      gdd -= km.psi[j][i] * (b.two_zw[j][at] * v + b.w2[j][at] * x);
       if (out) {
         out->x[i] = x, out->v[i] = v;
         out->phi[0][i] = p11, out->phi[1][i] = p12, out->phi[2][i] = p21, out->phi[3][i] = p22;
       }
     }
     if (out) out->s = s;
-    return finish(s, g, gd);
+    return finish(s, g, gd, gdd);
   }
 
-  Sample<T> finish(T s, T g, T gd) const {
+  Sample<T> finish(T s, T g, T gd, T gdd) const {
     T sp, cp;
     phase(s, sp, cp);
-    const T gs = b.gs_cur[l], gc = b.gc_cur[l];
-    g += gs * sp + gc * cp + b.g0_cur[l];
-    gd += b.omega[l] * (gs * cp - gc * sp);
-    return {s, sigma() * g, sigma() * gd};
+    const T gs = b.gs_cur[l], gc = b.gc_cur[l], om = b.omega[l], forcing = gs * sp + gc * cp;
+    g += forcing + b.g0_cur[l];
+    gd += om * (gs * cp - gc * sp);
+    gdd -= om * om * forcing;
+    return {s, sigma() * g, sigma() * gd, sigma() * gdd};
   }
 };
 
@@ -114,8 +150,8 @@ template <class T> T hermite_root(const Sample<T>& a, const Sample<T>& b) {
   return a.s + len * (lo + hi) / 2;
 }
 
-// Safeguarded Newton for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b), started from the
-// root of the cubic Hermite interpolant. Returns an evaluated point within tol of the root; its state goes to `at`.
+// Safeguarded Halley iteration for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b), started
+// from the root of the cubic Hermite interpolant. Returns an evaluated point within tol of the root; its state goes to `at`.
 template <class T>
 T locate_root(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol, LaneState<T>& at) {
   T t = hermite_root(lo, hi);
@@ -125,7 +161,8 @@ T locate_root(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample
     const Sample<T> p = lv.evaluate(o, t, &at);
     if (p.f == 0) return t;
     (p.f > 0 ? hi : lo) = p;
-    const T next = p.d > 0 ? t - p.f / p.d : t;
+    const T den = 2 * p.d * p.d - p.f * p.dd;
+    const T next = den > 0 ? t - 2 * p.f * p.d / den : (p.d > 0 ? t - p.f / p.d : t);
     if (std::abs(next - t) <= tol || hi.s - lo.s <= tol || it == 99) return t;
     t = next;
   }
@@ -352,7 +389,9 @@ void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k,
       b.status[l] = kLaneEventStorm;
       return;
     }
-    o = at;
+    std::copy(at.x, at.x + n, o.x);
+    std::copy(at.v, at.v + n, o.v);
+    o.s = at.s;
     propagate_tangents(b, at);
     switch_state(lv, o, m, k, cfg);
     f0 = lv.at_origin(o);
