@@ -185,6 +185,16 @@ Command add_sweep_command(CLI::App& app) {
             }
             write_sweep_h5(opt->out, src.model, spec, r, meta);
             if (meta.analysis) print_bands(bands);
+            if (meta.analysis && spec.precision == Precision::Float) {
+              int chaotic = 0;
+              for (const LaneAnalysis& x : classes) chaotic += x.label_code == kLabelChaotic;
+              if (chaotic)
+                std::fprintf(stderr,
+                             "vibrosweep: warning: %d lanes are chaotic; in float their trajectories leave the double "
+                             "ones after a few Lyapunov times, so impacts there are not reproducible: use "
+                             "--precision double for chaotic bands\n",
+                             chaotic);
+            }
             if (meta.multistart) {
               int multi_count = 0;
               for (int32_t a : multi.attractor_count) multi_count += a > 1;
