@@ -1,13 +1,13 @@
 // Public interface of the ensemble kernel: lanes in, impacts out.
 #pragma once
 
-#include "model/modal_model.hpp"
-
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace vs {
+
+struct ModalModel; ///< model/modal_model.hpp (kept out of this header: the per-ISA kernels must not see Eigen)
 
 /// One lane: an excitation frequency with its own amplitude, damping, clearance and initial state.
 struct LaneSpec {

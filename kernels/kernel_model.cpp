@@ -1,4 +1,5 @@
 #include "kernels/kernel_model.hpp"
+#include "model/modal_model.hpp"
 
 namespace vs::kernel {
 

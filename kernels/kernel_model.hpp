@@ -1,9 +1,11 @@
 // Modal data of both states in the kernel's value type and nondimensional units, shared by all lanes.
 #pragma once
 
-#include "model/modal_model.hpp"
-
 #include <vector>
+
+namespace vs {
+struct ModalModel; ///< model/modal_model.hpp
+}
 
 namespace vs::kernel {
 

@@ -1,5 +1,6 @@
 // The one dispatch point: picks the instruction set, splits lanes into blocks and runs them with OpenMP.
 #include "kernels/arch_kernels.hpp"
+#include "model/modal_model.hpp"
 #include "kernels/kernel_api.hpp"
 #include "model/params.hpp"
 

@@ -1,4 +1,5 @@
 #include "kernels/trace.hpp"
+#include "model/modal_model.hpp"
 
 #include "kernels/batch_kernel.hpp"
 
