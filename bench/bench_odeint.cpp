@@ -1,0 +1,139 @@
+// The baseline a user would write instead of the kernel: the same sweep through Boost.Odeint's dense-output
+// Dormand-Prince with bisection event location (tests/support/odeint_oracle.cpp), at tolerances 1e-6 .. 1e-12, with
+// its impulse error against the kernel so that the two can be compared at equal accuracy.
+//
+// Error measure. A lane's impulse error is max_k |I_k - I_k^ref| / max_k |I_k^ref| over its recorded contacts (relative
+// to the lane's largest impulse: near-grazing contacts with impulses 1e-3 of the largest would otherwise turn an
+// absolute error into a large relative one); `impulse_rel_err` is the max over lanes, `impulse_rel_err_each` the plain
+// max over impacts of |I_k - I_k^ref| / |I_k^ref|. Lanes whose contact count differs from the reference's (a graze seen
+// by one and not the other) cannot be compared impact by impact: `lanes_mismatched` counts them; they are left out.
+//
+// Equal accuracy. The kernel propagates every mode in closed form, so its only errors are rounding and root location;
+// `kernel_impulse_rel_err` is its error against odeint at 1e-13 (which also contains that integration's own error,
+// about 1e-11: odeint does not get below it at any tolerance). odeint's `impulse_rel_err` at tol is measured against
+// the kernel. odeint is at equal accuracy at the loosest tol whose impulse_rel_err <= kernel_impulse_rel_err; where no
+// tested tol gets there, the tightest one stands in (which favours odeint). tools/perf-report applies this rule.
+#include "bench/paper_workload.hpp"
+#include "support/odeint_oracle.hpp"
+
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+namespace vs::bench {
+namespace {
+
+using Impacts = std::vector<std::vector<ImpactRecord>>;
+
+// Tolerance of the integration the kernel's own error is measured against.
+constexpr double kTightTol = 1e-13;
+// Lanes and periods of every odeint benchmark (omega* spread as in BM_Sweep) and the modes of the model.
+constexpr int kLanes = 32, kPeriods = 40, kModes = 8;
+
+// Every lane through odeint at tol, lanes spread over the current OpenMP threads.
+Impacts odeint_sweep(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, double tol) {
+  Impacts out(lanes.size());
+  const int n = static_cast<int>(lanes.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int l = 0; l < n; ++l) out[l] = test::odeint_impacts(model, lanes[l], cfg.transient, cfg.record, tol);
+  return out;
+}
+
+// Impulse differences of a run from a reference (see the file comment).
+struct ImpulseError {
+  double lane_rel = 0; ///< max over lanes of max |dI| / max |I_ref|
+  double each_rel = 0; ///< max over impacts of |dI| / |I_ref|
+  int mismatched = 0;  ///< lanes with a different contact count
+};
+
+// The impulse error of `got` against `want`, lane by lane.
+ImpulseError impulse_error(const Impacts& got, const Impacts& want) {
+  ImpulseError e;
+  for (size_t l = 0; l < want.size(); ++l) {
+    if (got[l].size() != want[l].size()) {
+      ++e.mismatched;
+      continue;
+    }
+    double diff = 0, scale = 0;
+    for (size_t k = 0; k < want[l].size(); ++k) {
+      const double ref = std::abs(want[l][k].impulse_star);
+      const double d = std::abs(got[l][k].impulse_star - want[l][k].impulse_star);
+      diff = std::max(diff, d);
+      scale = std::max(scale, ref);
+      if (ref > 0) e.each_rel = std::max(e.each_rel, d / ref);
+    }
+    if (scale > 0) e.lane_rel = std::max(e.lane_rel, diff / scale);
+  }
+  return e;
+}
+
+// The kernel's impacts (widest SIMD target, double) and its error against the tight odeint run.
+struct Reference {
+  Impacts kernel;
+  ImpulseError kernel_error;
+};
+
+// The reference of (modes, lanes, periods), computed on first use (the tight run on two threads) and kept.
+const Reference& reference(int modes, int lane_count, int periods) {
+  static std::map<std::tuple<int, int, int>, Reference> cache; // benchmarks run one at a time
+  const auto key = std::make_tuple(modes, lane_count, periods);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  const ModalModel& model = paper_model(modes);
+  const std::vector<LaneSpec> lanes = paper_lanes(model, lane_count);
+  const KernelConfig cfg = sweep_config(periods);
+  Reference r;
+  LaneResults out;
+  run_lanes(model, lanes, cfg, Precision::Double, Target::Best, out);
+  for (size_t l = 0; l < lanes.size(); ++l)
+    r.kernel.emplace_back(out.impacts.begin() + out.offsets[l], out.impacts.begin() + out.offsets[l + 1]);
+  omp_set_num_threads(2);
+  r.kernel_error = impulse_error(r.kernel, odeint_sweep(model, lanes, cfg, kTightTol));
+  return cache.emplace(key, std::move(r)).first->second;
+}
+
+// The sweep through odeint; args: tol (as -log10 tol), threads, modes, lanes, periods. Counters: lane_periods and
+// impacts per second, impulse_rel_err, impulse_rel_err_each, lanes_mismatched against the kernel, and the kernel's
+// own kernel_impulse_rel_err, kernel_impulse_rel_err_each, kernel_lanes_mismatched against odeint at 1e-13.
+void BM_Odeint(benchmark::State& state) {
+  const double tol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  const int threads = static_cast<int>(state.range(1)), modes = static_cast<int>(state.range(2));
+  const int lane_count = static_cast<int>(state.range(3)), periods = static_cast<int>(state.range(4));
+  const ModalModel& model = paper_model(modes);
+  const std::vector<LaneSpec> lanes = paper_lanes(model, lane_count);
+  const KernelConfig cfg = sweep_config(periods);
+  const Reference& ref = reference(modes, lane_count, periods);
+  omp_set_num_threads(threads);
+  Impacts got;
+  for (auto _ : state) {
+    got = odeint_sweep(model, lanes, cfg, tol);
+    benchmark::DoNotOptimize(got.data());
+  }
+  const ImpulseError err = impulse_error(got, ref.kernel);
+  size_t impacts = 0;
+  for (const auto& v : got) impacts += v.size();
+  const double n = static_cast<double>(state.iterations()), lane_periods = static_cast<double>(lane_count) * periods;
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(lane_periods));
+  state.counters["lane_periods"] = benchmark::Counter(n * lane_periods, benchmark::Counter::kIsRate);
+  state.counters["impacts"] = benchmark::Counter(n * static_cast<double>(impacts), benchmark::Counter::kIsRate);
+  state.counters["impulse_rel_err"] = err.lane_rel;
+  state.counters["impulse_rel_err_each"] = err.each_rel;
+  state.counters["lanes_mismatched"] = err.mismatched;
+  state.counters["kernel_impulse_rel_err"] = ref.kernel_error.lane_rel;
+  state.counters["kernel_impulse_rel_err_each"] = ref.kernel_error.each_rel;
+  state.counters["kernel_lanes_mismatched"] = ref.kernel_error.mismatched;
+}
+
+BENCHMARK(BM_Odeint)
+    ->ArgNames({"tol", "threads", "modes", "lanes", "periods"})
+    ->ArgsProduct({{6, 8, 10, 11, 12}, {1, 2}, {kModes}, {kLanes}, {kPeriods}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+} // namespace
+} // namespace vs::bench

@@ -1,0 +1,80 @@
+// Throughput of a sweep of the paper preset through the ensemble kernel: lane-periods, contact events and flops per
+// second for the scalar reference and the widest SIMD target, in double and float, on 1 and 2 threads.
+#include "bench/flop_count.hpp"
+#include "bench/paper_workload.hpp"
+#include "sweep/sweep.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace vs::bench {
+namespace {
+
+// One sweep of `lanes` lanes over `periods` periods; args: target (vs::Target as int), prec (0 double, 1 float),
+// threads, modes, lanes, periods. Counters: lane_periods, events (state switches, i.e. contact starts and ends),
+// impacts (recorded contacts), gflops (flop count of the vector loop, flop_count.hpp) per second; batch_width.
+void BM_Sweep(benchmark::State& state) {
+  const auto target = static_cast<Target>(state.range(0));
+  const Precision precision = state.range(1) == 0 ? Precision::Double : Precision::Float;
+  const int threads = static_cast<int>(state.range(2)), modes = static_cast<int>(state.range(3));
+  const int lane_count = static_cast<int>(state.range(4)), periods = static_cast<int>(state.range(5));
+  const ModalModel& model = paper_model(modes);
+  const std::vector<LaneSpec> lanes = paper_lanes(model, lane_count);
+  SweepSpec spec;
+  spec.kernel = sweep_config(periods);
+  spec.precision = precision;
+  spec.target = target;
+  spec.threads = threads;
+  const std::atomic<bool> stop{false};
+  SweepResult r;
+  for (auto _ : state) {
+    r = run_sweep(model, lanes, spec, stop, nullptr);
+    benchmark::DoNotOptimize(r.lanes.impacts.data());
+  }
+  int64_t switches = 0, failed = 0;
+  for (size_t l = 0; l < lanes.size(); ++l) {
+    switches += r.lanes.switches[l];
+    failed += r.lanes.status[l] != kLaneOk;
+  }
+  const double n = static_cast<double>(state.iterations());
+  const double lane_periods = static_cast<double>(lane_count) * periods;
+  const double lane_steps = lane_periods * spec.kernel.steps_per_period;
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(lane_periods));
+  state.counters["lane_periods"] = benchmark::Counter(n * lane_periods, benchmark::Counter::kIsRate);
+  state.counters["events"] = benchmark::Counter(n * static_cast<double>(switches), benchmark::Counter::kIsRate);
+  state.counters["impacts"] =
+      benchmark::Counter(n * static_cast<double>(r.lanes.impacts.size()), benchmark::Counter::kIsRate);
+  state.counters["gflops"] =
+      benchmark::Counter(n * lane_steps * flops_per_lane_step(modes) * 1e-9, benchmark::Counter::kIsRate);
+  state.counters["batch_width"] = batch_width(target, precision);
+  state.counters["lanes_failed"] = static_cast<double>(failed);
+  state.SetLabel(target_name(target) + (precision == Precision::Double ? " double" : " float"));
+}
+
+// Registers every (target, precision) x threads x modes x lanes case up to 4096 lanes (one family per target,
+// precision and thread count, all named BM_Sweep), and the SIMD sweeps of 16384 and 65536 lanes at N = 2 on 2 threads
+// over 2 periods: at that size even 2 periods from rest take a second or more, and they measure mostly the start.
+const bool registered = [] {
+  const auto best = static_cast<int64_t>(best_target());
+  const int64_t kinds[3][2] = {{static_cast<int64_t>(Target::Scalar), 0}, {best, 0}, {best, 1}};
+  for (const auto& kind : kinds)
+    for (int64_t threads : {1, 2}) {
+      auto* b = benchmark::RegisterBenchmark("BM_Sweep", BM_Sweep);
+      b->ArgNames({"target", "prec", "threads", "modes", "lanes", "periods"});
+      for (int64_t modes : {2, 4, 8, 16, 32})
+        for (int64_t lanes = 64; lanes <= 4096; lanes *= 4) {
+          const int64_t periods = periods_for(static_cast<int>(lanes), static_cast<int>(modes));
+          b->Args({kind[0], kind[1], threads, modes, lanes, periods});
+        }
+      if (threads == 2 && kind[0] != static_cast<int64_t>(Target::Scalar))
+        for (int64_t lanes : {16384, 65536}) b->Args({kind[0], kind[1], threads, 2, lanes, 2});
+      b->UseRealTime()->Unit(benchmark::kMillisecond);
+    }
+  return true;
+}();
+
+} // namespace
+} // namespace vs::bench
