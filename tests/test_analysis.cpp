@@ -7,6 +7,8 @@
 #include "sweep/analysis.hpp"
 #include "sweep/sweep.hpp"
 
+#include "support/lane_fixtures.hpp"
+
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -200,10 +202,6 @@ double relative_error(const Eigen::MatrixXd& got, const Eigen::MatrixXd& want) {
   return (got - want).norm() / want.norm();
 }
 
-// The recorded impacts of lane l.
-std::vector<ImpactRecord> lane_impacts(const LaneResults& r, size_t l) {
-  return {r.impacts.begin() + r.offsets[l], r.impacts.begin() + r.offsets[l + 1]};
-}
 
 // Largest mismatch, over the recorded impacts, of "impact k + shift is impact k, `periods` periods later"
 // (times and durations in units of T*, impulses relative to the largest); 1 with too few impacts.

@@ -5,6 +5,8 @@
 #include "model/params.hpp"
 #include "support/odeint_oracle.hpp"
 
+#include "support/lane_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,16 +30,6 @@ ModalModel paper_model(int n, double a_frac = 0.5) {
   return solve_modes(p).modal();
 }
 
-// Amplitude (m) of the gap's steady response without contact (S0 throughout), c = 0.
-double free_gap_amplitude(const ModalModel& m, double omega_star, double accel, double xi) {
-  std::complex<double> g = 0;
-  for (int i = 0; i < m.modes; ++i) {
-    const double w = m.state[0].omega[i] / m.omega1;
-    g += m.state[0].psi[i] * m.state[0].gamma[i] * accel / (m.omega1 * m.omega1) /
-         std::complex<double>(w * w - omega_star * omega_star, 2 * xi * w * omega_star);
-  }
-  return std::abs(g);
-}
 
 // 30 lanes over omega* 0.5..3.5 cycling c = 0, an open gap and a preload of 0.2 of the free gap amplitude.
 std::vector<LaneSpec> sweep_lanes(const ModalModel& m) {
@@ -59,10 +51,6 @@ LaneResults run(const ModalModel& m, const std::vector<LaneSpec>& lanes, int tra
   LaneResults out;
   run_lanes(m, lanes, cfg, Precision::Double, target, out);
   return out;
-}
-
-std::vector<ImpactRecord> lane_impacts(const LaneResults& r, size_t l) {
-  return {r.impacts.begin() + r.offsets[l], r.impacts.begin() + r.offsets[l + 1]};
 }
 
 // The linear S0 response of the gap from rest (c = 0) in closed form, mode by mode: (g, g') at tau.

@@ -5,6 +5,8 @@
 #include "model/params.hpp"
 #include "support/odeint_oracle.hpp"
 
+#include "support/lane_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -29,16 +31,6 @@ ModalModel paper_model(int n) {
   return solve_modes(p).modal();
 }
 
-// Amplitude (m) of the gap's steady response without contact (state S0 throughout), c = 0.
-double free_gap_amplitude(const ModalModel& m, double omega_star, double accel, double xi) {
-  std::complex<double> g = 0;
-  for (int i = 0; i < m.modes; ++i) {
-    const double w = m.state[0].omega[i] / m.omega1;
-    g += m.state[0].psi[i] * m.state[0].gamma[i] * accel / (m.omega1 * m.omega1) /
-         std::complex<double>(w * w - omega_star * omega_star, 2 * xi * w * omega_star);
-  }
-  return std::abs(g);
-}
 
 // Runs the kernel in double precision on the lanes and checks every lane ran to the end.
 LaneResults run_kernel(const ModalModel& m, const std::vector<LaneSpec>& lanes, int transient, int record,
@@ -52,10 +44,6 @@ LaneResults run_kernel(const ModalModel& m, const std::vector<LaneSpec>& lanes, 
   return out;
 }
 
-// The recorded impacts of lane l.
-std::vector<ImpactRecord> lane_impacts(const LaneResults& r, size_t l) {
-  return {r.impacts.begin() + r.offsets[l], r.impacts.begin() + r.offsets[l + 1]};
-}
 
 // Expects the same number of contacts, times and durations within time_tol, impulses within impulse_rel.
 void expect_impacts_match(const std::vector<ImpactRecord>& got, const std::vector<ImpactRecord>& want,

@@ -4,6 +4,8 @@
 #include "model/modes.hpp"
 #include "model/params.hpp"
 
+#include "support/lane_fixtures.hpp"
+
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -28,16 +30,6 @@ const ModalModel& paper_model() {
   return m;
 }
 
-// Amplitude (m) of the gap's steady response without contact (S0 throughout), c = 0.
-double free_gap_amplitude(const ModalModel& m, double omega_star, double accel, double xi) {
-  std::complex<double> g = 0;
-  for (int i = 0; i < m.modes; ++i) {
-    const double w = m.state[0].omega[i] / m.omega1;
-    g += m.state[0].psi[i] * m.state[0].gamma[i] * accel / (m.omega1 * m.omega1) /
-         std::complex<double>(w * w - omega_star * omega_star, 2 * xi * w * omega_star);
-  }
-  return std::abs(g);
-}
 
 // n lanes over omega* in [lo, hi], cycling c = 0 (touching at rest), an open gap and a preload (starting in
 // S1) of 0.2 of the free gap amplitude.
@@ -63,10 +55,6 @@ LaneResults run(const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, Pre
   LaneResults out;
   run_lanes(paper_model(), lanes, cfg, p, t, out);
   return out;
-}
-
-std::vector<ImpactRecord> lane_impacts(const LaneResults& r, size_t l) {
-  return {r.impacts.begin() + r.offsets[l], r.impacts.begin() + r.offsets[l + 1]};
 }
 
 // Same count, times and durations within time_tol (absolute, t*), impulses within impulse_rel * max(|a|,

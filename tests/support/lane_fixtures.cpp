@@ -1,0 +1,21 @@
+#include "support/lane_fixtures.hpp"
+
+#include <complex>
+
+namespace vs::test {
+
+double free_gap_amplitude(const ModalModel& m, double omega_star, double accel, double xi) {
+  std::complex<double> g = 0;
+  for (int i = 0; i < m.modes; ++i) {
+    const double w = m.state[0].omega[i] / m.omega1;
+    g += m.state[0].psi[i] * m.state[0].gamma[i] * accel / (m.omega1 * m.omega1) /
+         std::complex<double>(w * w - omega_star * omega_star, 2 * xi * w * omega_star);
+  }
+  return std::abs(g);
+}
+
+std::vector<ImpactRecord> lane_impacts(const LaneResults& r, size_t l) {
+  return {r.impacts.begin() + r.offsets[l], r.impacts.begin() + r.offsets[l + 1]};
+}
+
+} // namespace vs::test
