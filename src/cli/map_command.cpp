@@ -144,9 +144,7 @@ Command add_map_command(CLI::App& app) {
             w.set_int_attr("/", "record", spec.kernel.record);
             w.set_int_attr("/", "analysis_pmax", opt->analysis.pmax);
             w.set_string_attr("/", "params_toml", to_toml(p));
-            w.set_string_attr("/", "schema", "vibrosweep-map-1");
-            w.set_string_attr("/", "program", "vibrosweep");
-            w.set_string_attr("/", "program_version", VIBROSWEEP_VERSION);
+            w.set_provenance("vibrosweep-map-1");
             if (rows_done == ny) {
               w.commit();
               return 0;

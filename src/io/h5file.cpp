@@ -357,6 +357,12 @@ void H5Writer::set_doubles_attr(const std::string& object, const std::string& na
   write_attr(path_, absolute(object), obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, space, values.data());
 }
 
+void H5Writer::set_provenance(const std::string& schema) {
+  set_string_attr("/", "schema", schema);
+  set_string_attr("/", "program", "vibrosweep");
+  set_string_attr("/", "program_version", VIBROSWEEP_VERSION);
+}
+
 void H5Writer::finish(std::int64_t complete) {
   set_int_attr("/", "complete", complete);
   const hid_t f = file_;

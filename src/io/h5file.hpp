@@ -81,6 +81,8 @@ public:
   /// Sets a 1-D double attribute.
   void set_doubles_attr(const std::string& object, const std::string& name, std::span<const double> values);
 
+  /// Sets the root attributes schema, program = "vibrosweep" and program_version.
+  void set_provenance(const std::string& schema);
   /// Sets the root attribute complete = 1, closes the file and renames it to the final path.
   void commit();
   /// As commit(), but marks the file complete = 0: the output of an interrupted run.

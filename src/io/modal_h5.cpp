@@ -128,9 +128,7 @@ void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
   const auto g = static_cast<std::size_t>(grid_points);
 
   H5Writer w(path);
-  w.set_string_attr("/", "schema", kModalSchema);
-  w.set_string_attr("/", "program", "vibrosweep");
-  w.set_string_attr("/", "program_version", VIBROSWEEP_VERSION);
+  w.set_provenance(kModalSchema);
   w.set_double_attr("/", "omega1_rad_s", m.omega1);
   w.set_double_attr("/", "k_b", m.k_b);
   w.set_double_attr("/", "L", m.L);

@@ -102,9 +102,7 @@ void write_sweep_h5(const std::string& path, const ModalModel& model, const Swee
   w.set_double_attr("/", "seconds", result.seconds);
   w.set_string_attr("/", "params_toml", meta.params_toml);
   w.set_string_attr("/", "modal_source", meta.modal_source);
-  w.set_string_attr("/", "schema", "vibrosweep-sweep-1");
-  w.set_string_attr("/", "program", "vibrosweep");
-  w.set_string_attr("/", "program_version", VIBROSWEEP_VERSION);
+  w.set_provenance("vibrosweep-sweep-1");
   if (result.complete)
     w.commit();
   else

@@ -33,9 +33,7 @@ void write_trace_h5(const std::string& path, const ModalModel& model, const Lane
   w.set_int_attr("/", "samples_per_period", cfg.steps_per_period);
   w.set_int_attr("/", "lane_status", tr.impacts.status[0]);
   w.set_string_attr("/", "params_toml", params_toml);
-  w.set_string_attr("/", "schema", "vibrosweep-trace-1");
-  w.set_string_attr("/", "program", "vibrosweep");
-  w.set_string_attr("/", "program_version", VIBROSWEEP_VERSION);
+  w.set_provenance("vibrosweep-trace-1");
   w.commit();
 }
 
