@@ -77,7 +77,7 @@ COMMON_ATTRS = dict(omega1_rad_s=2967.97, k_b=3.7706e5, L=0.1524, params_toml=PA
 
 
 def write_sweep(path, n=60, record=20, period=False, lyapunov=False, complete=True,
-                bad_status=False, drop=None, schema="vibrosweep-sweep-1"):
+                bad_status=False, drop=None, schema="vibrosweep-sweep-1", analyzed=False):
     """A sweep whose spectrum has a resonance peak, a P-2 region and a chaotic band."""
     rng = np.random.default_rng(1)
     omega = np.linspace(0.5, 3.5, n)
@@ -127,10 +127,63 @@ def write_sweep(path, n=60, record=20, period=False, lyapunov=False, complete=Tr
             "lane_status": status,
             "switches": np.int64(2) * np.asarray(counts, np.int64),
         }
-        if period:
+        if period or analyzed:
             datasets["period"] = per
-        if lyapunov:
+        if lyapunov or analyzed:
             datasets["lyapunov_max"] = lam
+        if analyzed:
+            code = np.where(per == 1, 1, np.where(per == 2, 3, 5)).astype(np.int32)
+            ipc = np.where(per == 1, 1, np.where(per == 2, 2, 0)).astype(np.int32)
+            text = {1: "P-1, 1 impact (n = 1 harmonic)", 3: "P-2, 2 impacts", 5: "chaotic"}
+            datasets["label_code"] = code
+            datasets["impacts_per_cycle"] = ipc
+            cut = np.flatnonzero(np.diff(code) != 0) + 1
+            first = np.concatenate(([0], cut))
+            last = np.concatenate((cut - 1, [n - 1]))
+            datasets["bands/omega_lo"] = omega[first]
+            datasets["bands/omega_hi"] = omega[last]
+            datasets["bands/label_code"] = code[first]
+            datasets["bands/period"] = per[first]
+            datasets["bands/impacts_per_cycle"] = ipc[first]
+            datasets["bands/lanes"] = (last - first + 1).astype(np.int32)
+            datasets["bands/label"] = np.array([text[c] for c in code[first]], dtype=object)
+        for name, data in datasets.items():
+            if name != drop and not (drop and name.startswith(drop + "/")):
+                if data.dtype == object:
+                    f.create_dataset(name, data=data, dtype=h5py.string_dtype())
+                else:
+                    f[name] = data
+
+
+def write_map(path, nx=40, ny=12, y_key="contact.k", rows_done=None, drop=None, shape=None,
+              schema="vibrosweep-map-1"):
+    """A map with a P-1 region, a P-2 tongue, a chaotic corner and a no-contact strip."""
+    x = np.linspace(1.0, 3.0, nx)
+    y = np.linspace(1e6, 4e7, ny) if y_key == "contact.k" else np.linspace(0.01, 0.15, ny)
+    X, Y = np.meshgrid(x, np.arange(ny))
+    period = np.ones((ny, nx), np.int32)
+    period[(X > 2.2) & (X < 2.6)] = 2
+    period[(X > 2.8) & (Y > ny // 2)] = 0
+    code = np.where(period == 1, 1, np.where(period == 2, 3, 5)).astype(np.int32)
+    code[:, :2] = 0
+    ipc = np.where(period > 0, period, 0).astype(np.int32)
+    lam = np.where(period > 0, -0.02 - 0.001 * Y, 0.01 + 0.002 * Y)
+    imax = 1e-5 + 4e-4 / (1 + ((X - 1.36) / 0.05) ** 2)
+    imax[code == 0] = 0.0
+    done = ny if rows_done is None else rows_done
+    for a in (period, code, ipc):
+        a[done:] = 7 if a is code else 0
+    lam[done:] = 0.0
+    imax[done:] = 0.0
+    datasets = {"x": x, "y": y, "period": period, "impacts_per_cycle": ipc, "label_code": code,
+                "lyapunov_max": lam, "floquet_max": np.abs(lam), "impulse_max": imax}
+    if shape is not None:
+        datasets["period"] = period[:, :shape]
+    with h5py.File(path, "w") as f:
+        f.attrs.update(params_toml=PARAMS_TOML, program="vibrosweep", program_version="0.1.0",
+                       schema=schema, x_key="omega_star", y_key=y_key, rows_done=np.int64(done),
+                       transient=np.int64(100), record=np.int64(20), analysis_pmax=np.int64(64),
+                       complete=np.int64(1 if done == ny else 0))
         for name, data in datasets.items():
             if name != drop:
                 f[name] = data
@@ -278,6 +331,30 @@ class TestPlots(PlotCase):
         self.assert_plot("modes", f, "-k", "6", "--normalize", "max")
         self.assert_plot("modes", f, "-k", "50")  # more than stored: all of them
 
+    def test_map_quantities(self):
+        f = self.path("map.h5")
+        write_map(f)
+        self.assert_plot("map", f)
+        for q in ("period", "impacts", "lyapunov", "impulse"):
+            self.assert_plot("map", f, "--quantity", q)
+        g = self.path("map_xi.h5")
+        write_map(g, y_key="damping.xi1", nx=1, ny=1)  # one cell: edges still defined
+        self.assert_plot("map", g, "--quantity", "lyapunov", min_bytes=5_000)
+
+    def test_map_interrupted(self):
+        f = self.path("map.h5")
+        write_map(f, rows_done=5)
+        r = self.assert_plot("map", f, "--quantity", "impulse")
+        self.assertIn("interrupted", r.stderr)
+
+    def test_bands(self):
+        f = self.path("s.h5")
+        write_sweep(f, analyzed=True)
+        self.assert_plot("bands", f, size=(1500, 450))
+        self.assert_plot("bands", f, "--spectrum", size=(1500, 900))
+        self.assert_plot("bands", f, "--spectrum", "--linear", "--xlim", "2", "3.3",
+                         "--no-tags", "--size", "10,4", size=(1500, 600))
+
     def test_pdf_output(self):
         f = self.path("m.h5")
         write_modal(f)
@@ -330,6 +407,34 @@ class TestUserErrors(PlotCase):
             h["data"] = np.arange(3)
         self.assert_user_error(("trace", g), g, "schema")
 
+    def test_map_errors(self):
+        f = self.path("map.h5")
+        write_map(f, drop="lyapunov_max")
+        self.assert_user_error(("map", f), f, "lyapunov_max")
+        write_map(f, shape=7)
+        self.assert_user_error(("map", f), f, "'period'", "[12][40]")
+        write_map(f, schema="vibrosweep-map-0")
+        self.assert_user_error(("map", f), f, "vibrosweep-map-0", "vibrosweep-map-1")
+        s = self.path("s.h5")
+        write_sweep(s)
+        self.assert_user_error(("map", s), s, "vibrosweep-sweep-1", "vibrosweep-map-1")
+        self.assert_user_error(("map", self.path("none.h5")), "no such file")
+        r = run_vsplot("map", f, "--quantity", "nonsense", "-o", self.path("x.png"))
+        self.assertEqual(r.returncode, 2)
+        self.assertNotIn("Traceback", r.stderr)
+
+    def test_bands_errors(self):
+        s = self.path("s.h5")
+        write_sweep(s)
+        self.assert_user_error(("bands", s), s, "/bands", "--analyze")
+        write_sweep(s, analyzed=True, drop="bands/period")
+        self.assert_user_error(("bands", s), s, "bands/period")
+        m = self.path("m.h5")
+        write_map(m)
+        self.assert_user_error(("bands", m), m, "vibrosweep-map-1")
+        write_sweep(s, analyzed=True)
+        self.assert_user_error(("bands", s, "--xlim", "3", "1"), "--xlim")
+
     def test_wrong_shape(self):
         m = self.path("m.h5")
         write_modal(m, shapes_points=50)
@@ -358,7 +463,7 @@ class TestExtensionPoint(unittest.TestCase):
     def test_subcommand_modules(self):
         from vsplotlib import cli
 
-        self.assertTrue({"spectrum", "trace", "modes"} <= set(cli.SUBCOMMANDS))
+        self.assertTrue({"spectrum", "trace", "modes", "map", "bands"} <= set(cli.SUBCOMMANDS))
         parser = cli.build_parser()
         for name in cli.SUBCOMMANDS:
             args = parser.parse_args([name, "x.h5", "-o", "x.png"])
@@ -396,6 +501,18 @@ class TestRealBinary(PlotCase):
                         "--record", "3", "--out", t)
         self.assert_plot("trace", t, "--phase", "1")
         self.assert_plot("trace", t, "--absolute")
+
+    def test_map_and_bands_plots(self):
+        m = self.path("map.h5")
+        self.vibrosweep("map", "--preset", "paper2007", "--x", "omega:1.9:2.5:24", "--y",
+                        "damping.xi1:0.01:0.1:3", "--transient", "60", "--record", "8", "--quiet",
+                        "--out", m)
+        for q in ("period", "lyapunov", "impulse"):
+            self.assert_plot("map", m, "--quantity", q)
+        s = self.path("sa.h5")
+        self.vibrosweep("sweep", "--preset", "paper2007", "--omega", "1.8:2.5:40", "--transient",
+                        "100", "--record", "10", "--analyze", "--quiet", "--out", s)
+        self.assert_plot("bands", s, "--spectrum", size=(1500, 900))
 
     def test_modes_plot(self):
         m = self.path("m.h5")

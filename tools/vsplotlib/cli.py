@@ -12,6 +12,8 @@ SUBCOMMANDS = {
     "spectrum": "spectrum",
     "trace": "trace",
     "modes": "modes",
+    "map": "map",
+    "bands": "bands",
 }
 
 EXIT_USER_ERROR = 2
