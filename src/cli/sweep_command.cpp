@@ -49,9 +49,9 @@ Chain parse_chain(const std::string& text) {
     throw UsageError("--chain key '" + c.key +
                      "': must be one of damping.xi0, damping.xi1, contact.c, excitation.accel, excitation.disp");
   try {
-    c.values = parse_omega_list(text.substr(eq + 1));
+    c.values = parse_number_list(text.substr(eq + 1), "--chain " + c.key);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--chain: ") + e.what());
+    throw UsageError(e.what());
   }
   return c;
 }
@@ -84,7 +84,7 @@ std::vector<double> frequencies(const SweepOptions& o) {
   if (o.omega.empty() == o.omega_list.empty()) throw UsageError("give exactly one of --omega MIN:MAX:COUNT and --omega-list");
   std::vector<double> w;
   try {
-    w = o.omega.empty() ? parse_omega_list(o.omega_list) : parse_omega_grid(o.omega);
+    w = o.omega.empty() ? parse_number_list(o.omega_list, "--omega-list") : parse_omega_grid(o.omega);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }

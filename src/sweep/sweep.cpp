@@ -87,9 +87,9 @@ std::vector<double> parse_omega_grid(const std::string& text) {
   return w;
 }
 
-std::vector<double> parse_omega_list(const std::string& text) {
+std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
   std::vector<double> w;
-  for (const auto& part : split(text, ',')) w.push_back(parse_number(part, "--omega-list"));
+  for (const auto& part : split(text, ',')) w.push_back(parse_number(part, option));
   return w;
 }
 

@@ -35,8 +35,8 @@ using ProgressFn = std::function<void(int64_t done, int64_t total, double second
 /// Parses "MIN:MAX:COUNT" (inclusive, evenly spaced) into omega* values; throws std::invalid_argument.
 std::vector<double> parse_omega_grid(const std::string& text);
 
-/// Parses "a,b,c" into omega* values; throws std::invalid_argument.
-std::vector<double> parse_omega_list(const std::string& text);
+/// Parses "a,b,c" into numbers; throws std::invalid_argument naming `option`.
+std::vector<double> parse_number_list(const std::string& text, const std::string& option);
 
 /// One lane per omega*: the parameter set's amplitude (constant acceleration, or constant displacement
 /// turned into A = e0 omega^2), damping and clearance.
