@@ -13,5 +13,7 @@ template void run_block_scalar(const KernelModel<double>&, LaneBlock<double>&, c
                               const PhaseTable<double>&);
 template void run_block_scalar(const KernelModel<float>&, LaneBlock<float>&, const KernelConfig&,
                               const PhaseTable<float>&);
+template void run_block_scalar(const KernelModel<long double>&, LaneBlock<long double>&, const KernelConfig&,
+                              const PhaseTable<long double>&);
 
 } // namespace vs::kernel

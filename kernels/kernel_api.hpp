@@ -51,8 +51,9 @@ enum LaneStatus : int32_t {
   kLaneNotRun = 4,         ///< the run was interrupted before this lane was computed
 };
 
-/// Floating-point type the lanes are advanced in.
-enum class Precision { Double, Float };
+/// Floating-point type the lanes are advanced in. LongDouble (x87 80-bit) runs on the scalar path only: the
+/// high-precision reference of accuracy studies.
+enum class Precision { Double, Float, LongDouble };
 
 /// Instruction set a kernel is compiled for; Scalar is the reference (one lane at a time).
 enum class Target { Scalar, SSE2, AVX2, AVX512, Best };

@@ -27,5 +27,6 @@ template <class T> KernelModel<T> make_kernel_model(const ModalModel& m) {
 
 template KernelModel<double> make_kernel_model<double>(const ModalModel&);
 template KernelModel<float> make_kernel_model<float>(const ModalModel&);
+template KernelModel<long double> make_kernel_model<long double>(const ModalModel&);
 
 } // namespace vs::kernel

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 
 namespace vs::kernel {
 
@@ -59,24 +60,26 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   strobe_ring.assign(static_cast<size_t>(W) * strobe * 2 * n, 0.0);
   strobe_ring_state.assign(static_cast<size_t>(W) * strobe, 0);
 
+  // Lane constants in double (long double for the long double reference), then rounded to T.
+  using R = std::conditional_t<(sizeof(T) > sizeof(double)), long double, double>;
   for (int l = 0; l < W; ++l) {
     const LaneSpec& ls = lanes[l < valid ? l : valid - 1];
-    const double Om = ls.omega_star, step = 2 * std::numbers::pi / (Om * cfg.steps_per_period);
+    const R Om = ls.omega_star, step = 2 * std::numbers::pi_v<R> / (Om * cfg.steps_per_period);
     omega[l] = static_cast<T>(Om);
     h[l] = static_cast<T>(step);
-    h_exact[l] = step;
-    const double xis[2] = {ls.xi0, ls.xi1};
+    h_exact[l] = static_cast<double>(step);
+    const R xis[2] = {ls.xi0, ls.xi1};
     for (int s = 0; s < 2; ++s) {
       xi[s][l] = static_cast<T>(xis[s]);
-      double gsum_s = 0, gsum_c = 0, gsum_0 = ls.c;
+      R gsum_s = 0, gsum_c = 0, gsum_0 = ls.c;
       for (int i = 0; i < n; ++i) {
         const size_t at = static_cast<size_t>(i) * W + l;
-        const double w = static_cast<double>(km.w[s][i]), z = xis[s], psi = static_cast<double>(km.psi[s][i]);
+        const R w = static_cast<R>(km.w[s][i]), z = xis[s], psi = static_cast<R>(km.psi[s][i]);
         // Particular solution of eta'' + 2 z w eta' + w^2 eta = force sin(Om tau) - [s = 1] k c psi / omega_i^2.
-        const double force = static_cast<double>(km.gamma[s][i]) * ls.accel * km.force_scale;
-        const double a = w * w - Om * Om, b = 2 * z * w * Om, den = a * a + b * b;
-        const double Pi = force * a / den, Qi = -force * b / den;
-        const double ec = s == 1 ? -km.k * ls.c * psi * km.force_scale / (w * w) : 0.0;
+        const R force = static_cast<R>(km.gamma[s][i]) * ls.accel * km.force_scale;
+        const R a = w * w - Om * Om, b = 2 * z * w * Om, den = a * a + b * b;
+        const R Pi = force * a / den, Qi = -force * b / den;
+        const R ec = s == 1 ? -km.k * ls.c * psi * km.force_scale / (w * w) : R(0);
         P[s][at] = static_cast<T>(Pi);
         F[s][at] = static_cast<T>(force);
         Q[s][at] = static_cast<T>(Qi);
@@ -85,7 +88,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
         gsum_c += psi * Qi;
         gsum_0 += psi * ec;
         // Free damped oscillator over one step, and its constants for any interval.
-        const double zw = z * w, wd = w * std::sqrt(1 - z * z), e = std::exp(-zw * step);
+        const R zw = z * w, wd = w * std::sqrt(1 - z * z), e = std::exp(-zw * step);
         this->zw[s][at] = static_cast<T>(zw);
         this->wd[s][at] = static_cast<T>(wd);
         zw_wd[s][at] = static_cast<T>(zw / wd);
@@ -93,7 +96,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
         w2_wd[s][at] = static_cast<T>(w * w / wd);
         two_zw[s][at] = static_cast<T>(2 * zw);
         w2[s][at] = static_cast<T>(w * w);
-        const double cs = std::cos(wd * step), sn = std::sin(wd * step);
+        const R cs = std::cos(wd * step), sn = std::sin(wd * step);
         phi[s][(0 * n + i) * W + l] = static_cast<T>(e * (cs + zw / wd * sn));
         phi[s][(1 * n + i) * W + l] = static_cast<T>(e * sn / wd);
         phi[s][(2 * n + i) * W + l] = static_cast<T>(-e * w * w / wd * sn);
@@ -161,6 +164,8 @@ template float curvature_bound(const KernelModel<float>&, int, const float*, con
                                float);
 template double curvature_bound(const KernelModel<double>&, int, const double*, const double*, int, double, double,
                                 double, double);
+template long double curvature_bound(const KernelModel<long double>&, int, const long double*, const long double*, int,
+                                     long double, long double, long double, long double);
 template <class T> void LaneBlock<T>::physical(int l, const T* x, const T* v, T sp, T cp, T* eta, T* eta_dot) const {
   const int s = state[l];
   for (int i = 0; i < n; ++i) {
@@ -205,5 +210,6 @@ template <class T> void LaneBlock<T>::period_boundary(const KernelModel<T>& km, 
 
 template struct LaneBlock<double>;
 template struct LaneBlock<float>;
+template struct LaneBlock<long double>;
 
 } // namespace vs::kernel

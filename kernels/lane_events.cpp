@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 
 namespace vs::kernel {
 
@@ -20,8 +21,12 @@ constexpr int kStackDepth = 64;
 constexpr int kModeSlots = (kMaxModes + 3) / 4 * 4;
 
 /// exp(decay[i]) and sin, cos(angle[i]) for i < n, evaluated in double SSE2 batches (the x86-64 baseline) and
-/// rounded to T; entries up to the next whole batch are computed too and ignored.
+/// rounded to T; entries up to the next whole batch are computed too and ignored. long double: libm per entry.
 template <class T> void exp_sincos(T* decay, T* angle, int n, T* e, T* s, T* c) {
+  if constexpr (sizeof(T) > sizeof(double)) { // the long double reference: libm at full precision
+    for (int i = 0; i < n; ++i) e[i] = std::exp(decay[i]), s[i] = std::sin(angle[i]), c[i] = std::cos(angle[i]);
+    return;
+  }
   using B = xsimd::batch<double, xsimd::sse2>;
   constexpr int w = static_cast<int>(B::size);
   for (int i = n; i % w != 0; ++i) decay[i] = angle[i] = 0;
@@ -348,9 +353,10 @@ template <class T> T turning_max(const LaneView<T>& lv, const LaneState<T>& o, S
 
 template <class T> PhaseTable<T>::PhaseTable(int steps_per_period) {
   for (int k = 0; k <= steps_per_period; ++k) {
-    const double a = 2 * std::numbers::pi * k / steps_per_period;
-    sin.push_back(static_cast<T>(k == steps_per_period ? 0.0 : std::sin(a)));
-    cos.push_back(static_cast<T>(k == steps_per_period ? 1.0 : std::cos(a)));
+    using R = std::conditional_t<(sizeof(T) > sizeof(double)), long double, double>;
+    const R a = 2 * std::numbers::pi_v<R> * k / steps_per_period;
+    sin.push_back(static_cast<T>(k == steps_per_period ? R(0) : std::sin(a)));
+    cos.push_back(static_cast<T>(k == steps_per_period ? R(1) : std::cos(a)));
   }
 }
 
@@ -417,9 +423,12 @@ void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k,
 
 template struct PhaseTable<double>;
 template struct PhaseTable<float>;
+template struct PhaseTable<long double>;
 template void handle_step(const KernelModel<double>&, LaneBlock<double>&, int, int, int, bool,
                           const PhaseTable<double>&, const KernelConfig&);
 template void handle_step(const KernelModel<float>&, LaneBlock<float>&, int, int, int, bool, const PhaseTable<float>&,
                           const KernelConfig&);
+template void handle_step(const KernelModel<long double>&, LaneBlock<long double>&, int, int, int, bool,
+                          const PhaseTable<long double>&, const KernelConfig&);
 
 } // namespace vs::kernel

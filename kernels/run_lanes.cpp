@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <type_traits>
 
 namespace vs {
 
@@ -30,11 +31,15 @@ template <class T> using BlockFn = void (*)(const kernel::KernelModel<T>&, kerne
                                              const KernelConfig&, const kernel::PhaseTable<T>&);
 
 template <class T> BlockFn<T> block_function(Target t) {
-  switch (t) {
-  case Target::SSE2: return &kernel::run_block_sse2<T>;
-  case Target::AVX2: return &kernel::run_block_avx2<T>;
-  case Target::AVX512: return &kernel::run_block_avx512<T>;
-  default: return &kernel::run_block_scalar<T>;
+  if constexpr (std::is_same_v<T, long double>) {
+    return &kernel::run_block_scalar<T>;
+  } else {
+    switch (t) {
+    case Target::SSE2: return &kernel::run_block_sse2<T>;
+    case Target::AVX2: return &kernel::run_block_avx2<T>;
+    case Target::AVX512: return &kernel::run_block_avx512<T>;
+    default: return &kernel::run_block_scalar<T>;
+    }
   }
 }
 
@@ -93,7 +98,8 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
   const kernel::KernelModel<T> km = kernel::make_kernel_model<T>(model);
   const kernel::PhaseTable<T> ph(cfg.steps_per_period);
   const int n = static_cast<int>(lanes.size());
-  const int W = batch_width(target, std::is_same_v<T, float> ? Precision::Float : Precision::Double);
+  const int W = std::is_same_v<T, long double> ? 1
+                : batch_width(target, std::is_same_v<T, float> ? Precision::Float : Precision::Double);
   const int full = n / W, blocks = full + (n % W);
   std::vector<std::vector<ImpactRecord>> per_lane(n);
   const int N = model.modes, nt = cfg.tangents, ns = cfg.strobe;
@@ -142,6 +148,7 @@ std::vector<Target> available_targets() {
 Target best_target() { return available_targets().back(); }
 
 int batch_width(Target target, Precision precision) {
+  if (precision == Precision::LongDouble) return 1;
   const int per_128 = precision == Precision::Double ? 2 : 4;
   switch (target == Target::Best ? best_target() : target) {
   case Target::SSE2: return per_128;
@@ -189,10 +196,14 @@ void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
     throw std::invalid_argument("run_lanes: strobe must be in [0, transient + record]");
   if (target == Target::Best) target = best_target();
   if (!cpu_has(target)) throw std::runtime_error("instruction set " + target_name(target) + " is not available");
+  if (precision == Precision::LongDouble && target != Target::Scalar)
+    throw std::invalid_argument("run_lanes: long double runs on the scalar target only");
   if (precision == Precision::Double)
     run_typed<double>(model, lanes, cfg, target, out, starts);
-  else
+  else if (precision == Precision::Float)
     run_typed<float>(model, lanes, cfg, target, out, starts);
+  else
+    run_typed<long double>(model, lanes, cfg, target, out, starts);
 }
 
 } // namespace vs

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <complex>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -117,6 +118,36 @@ TEST(KernelTargetsDouble, MatchesScalarReference) {
                            1e-12);
     }
   }
+}
+
+// --- Long double: the high-precision reference of the accuracy studies. ---
+
+TEST(KernelTargetsLongDouble, AgreesWithDoubleAndIsStepIndependentBeyondIt) {
+  // Double and long double must give the same contacts to double's rounding level; and the long double path must
+  // itself be more precise than double: its event times and impulses do not move by more than 1e-14 when the
+  // detector's step grid changes from 32 to 48 steps per period, beyond the double rounding of the stored times
+  // (double moves by about 1e-13 of a period there).
+  // 11 lanes, and only non-chaotic frequencies, since chaotic lanes amplify any rounding difference.
+  std::vector<LaneSpec> lanes;
+  for (double om : {0.9, 1.2, 1.36, 1.6, 2.04, 2.3, 2.6, 3.0, 3.2, 3.4, 1.0})
+    lanes.push_back(LaneSpec{.omega_star = om, .c = 0});
+  const LaneResults dbl = run(lanes, config(), Precision::Double, Target::Scalar);
+  const LaneResults ld = run(lanes, config(), Precision::LongDouble, Target::Scalar);
+  KernelConfig fine = config();
+  fine.steps_per_period = 48;
+  const LaneResults ld48 = run(lanes, fine, Precision::LongDouble, Target::Scalar);
+  for (size_t l = 0; l < lanes.size(); ++l) {
+    SCOPED_TRACE(testing::Message() << "omega* = " << lanes[l].omega_star);
+    const double period = 2 * kPi / lanes[l].omega_star;
+    EXPECT_GE(ld.offsets[l + 1] - ld.offsets[l], 3);
+    expect_same_contacts(lane_impacts(dbl, l), lane_impacts(ld, l), 1e-11 * period, 1e-11);
+    // Event times are stored in double: allow 4 ulps of the last recorded time beside the 1e-14 of a period.
+    const double time_ulp = std::numeric_limits<double>::epsilon() * (kTransient + kRecord) * period;
+    expect_same_contacts(lane_impacts(ld48, l), lane_impacts(ld, l), 1e-14 * period + 4 * time_ulp, 1e-14);
+  }
+  EXPECT_THROW(run(lanes, config(), Precision::LongDouble, best_target() == Target::Scalar ? Target::Best
+                                                                                            : best_target()),
+               std::invalid_argument);
 }
 
 // --- Single precision: the same contacts as the float reference, and the double result on P-1 orbits. ---
