@@ -25,6 +25,7 @@ struct KernelConfig {
   int max_impacts_per_period = 16; ///< recording capacity per lane; beyond it the lane is flagged
   double safety = 1.0;             ///< factor on the rigorous curvature bound of the event detector (>= 1 is safe)
   double graze_resolution = 1e-12; ///< penetrations below this fraction of the gap's scale are not contacts
+  double root_tolerance = 0; ///< event-time tolerance as a fraction of the step; 0: 4 ulps of the step (full precision)
   int tangents = 0; ///< 0: none; 1: one Benettin vector (largest Lyapunov exponent); 2N: tangent matrix from identity
   int strobe = 0;   ///< stroboscopic states kept per lane: the last `strobe` period boundaries (period detection)
 };

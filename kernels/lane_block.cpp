@@ -47,6 +47,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   capacity = cfg.max_impacts_per_period * cfg.record;
   safety = cfg.safety;
   resolution = cfg.graze_resolution;
+  root_tolerance = cfg.root_tolerance;
   impacts.assign(static_cast<size_t>(capacity) * W, ImpactRecord{});
   nt = cfg.tangents;
   for (auto* a : {&txa, &tva, &txb, &tvb}) a->assign(static_cast<size_t>(nt) * nm, T(0));

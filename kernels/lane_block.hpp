@@ -61,6 +61,7 @@ template <class T> struct LaneBlock {
   std::vector<SwitchRecord>* switch_log = nullptr; ///< if set, every switch of lane 0 is appended (traces)
   double safety = 1;        ///< KernelConfig::safety
   double resolution = 0;    ///< KernelConfig::graze_resolution
+  double root_tolerance = 0; ///< KernelConfig::root_tolerance
 
   /// Number of Lyapunov blocks of the record.
   static constexpr int kLyapunovBlocks = 8;

@@ -181,7 +181,8 @@ bool first_crossing(const LaneView<T>& lv, const LaneState<T>& o, Sample<T> a, S
                     LaneState<T>& at) {
   const T h = lv.b.h[lv.l];
   const T min_width = h * 64 * std::numeric_limits<T>::epsilon();
-  const T tol = h * 4 * std::numeric_limits<T>::epsilon();
+  const T tol = lv.b.root_tolerance > 0 ? h * static_cast<T>(lv.b.root_tolerance)
+                                        : h * 4 * std::numeric_limits<T>::epsilon();
   const T noise = lv.b.noise[lv.l];
   M = std::max(M, std::numeric_limits<T>::min());
   Sample<T> stack[kStackDepth][2];

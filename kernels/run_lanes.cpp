@@ -194,6 +194,8 @@ void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
     throw std::invalid_argument("run_lanes: tangents must be in [0, 2N]");
   if (cfg.strobe < 0 || cfg.strobe > cfg.transient + cfg.record)
     throw std::invalid_argument("run_lanes: strobe must be in [0, transient + record]");
+  if (!(cfg.root_tolerance >= 0 && cfg.root_tolerance < 0.5))
+    throw std::invalid_argument("run_lanes: root_tolerance must be in [0, 0.5) of a step");
   if (target == Target::Best) target = best_target();
   if (!cpu_has(target)) throw std::runtime_error("instruction set " + target_name(target) + " is not available");
   if (precision == Precision::LongDouble && target != Target::Scalar)

@@ -150,6 +150,27 @@ TEST(KernelTargetsLongDouble, AgreesWithDoubleAndIsStepIndependentBeyondIt) {
                std::invalid_argument);
 }
 
+TEST(KernelTargetsDouble, LooseRootToleranceStaysWithinIt) {
+  // A root tolerance of 1e-4 of a step moves each event time by at most that much; the lane's later motion starts
+  // from the perturbed switch, so errors accumulate over the damped transient (measured: 1.3e-4 of a step in
+  // duration, 1.2e-5 of the impulse). Bound: 1e-3 of a step and 1e-4 of an impulse; and the knob has an effect.
+  const std::vector<LaneSpec> lanes = sweep_lanes(paper_model(), 7, 1.0, 2.0);
+  const LaneResults full = run(lanes, config(), Precision::Double, Target::Scalar);
+  KernelConfig loose = config();
+  loose.root_tolerance = 1e-4;
+  const LaneResults got = run(lanes, loose, Precision::Double, Target::Scalar);
+  double moved = 0;
+  for (size_t l = 0; l < lanes.size(); ++l) {
+    const double h = 2 * kPi / lanes[l].omega_star / loose.steps_per_period;
+    expect_same_contacts(lane_impacts(got, l), lane_impacts(full, l), 1e-3 * h, 1e-4);
+    for (int64_t k = full.offsets[l]; k < std::min(full.offsets[l + 1], got.offsets[l + 1]); ++k)
+      moved = std::max(moved, std::abs(got.impacts[k].time_star - full.impacts[k].time_star) / h);
+  }
+  EXPECT_GT(moved, 1e-9);
+  loose.root_tolerance = 0.5;
+  EXPECT_THROW(run(lanes, loose, Precision::Double, Target::Scalar), std::invalid_argument);
+}
+
 // --- Single precision: the same contacts as the float reference, and the double result on P-1 orbits. ---
 
 TEST(KernelTargetsFloat, MatchesScalarFloatCounts) {
