@@ -86,7 +86,7 @@ State switch_state(const ModalModel& m, const StateRhs& old_rhs, const StateRhs&
 } // namespace
 
 std::vector<ImpactRecord> odeint_impacts(const ModalModel& model, const LaneSpec& lane, int transient, int record,
-                                         double tol) {
+                                         double tol, OdeintWork* work) {
   const int n = model.modes;
   double psi_max = 0;
   for (double p : model.state[0].psi) psi_max = std::max(psi_max, std::abs(p));
@@ -104,9 +104,14 @@ std::vector<ImpactRecord> odeint_impacts(const ModalModel& model, const LaneSpec
   stepper.initialize(State(2 * n + 1, 0.0), 0.0, period / 64);
   std::vector<ImpactRecord> out;
   State xm(2 * n + 1);
+  OdeintWork done;
   while (stepper.current_time() < t_end) {
     const StateRhs& r = rhs[s];
-    const auto [t0, t1] = stepper.do_step([&r](const State& x, State& d, double t) { r(x, d, t); });
+    const auto [t0, t1] = stepper.do_step([&r, &done](const State& x, State& d, double t) {
+      ++done.rhs_evals;
+      r(x, d, t);
+    });
+    ++done.steps;
     if (!r.left(s, stepper.current_state())) continue;
     double lo = t0, hi = t1;
     while (hi - lo > 1e-14 * period) {
@@ -125,6 +130,10 @@ std::vector<ImpactRecord> odeint_impacts(const ModalModel& model, const LaneSpec
     s = 1 - s;
     if (s == 1) tau_in = te;
     stepper.initialize(next, te, stepper.current_time_step());
+  }
+  if (work) {
+    work->steps += done.steps;
+    work->rhs_evals += done.rhs_evals;
   }
   return out;
 }

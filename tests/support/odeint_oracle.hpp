@@ -4,14 +4,22 @@
 #include "kernels/kernel_api.hpp"
 #include "model/modal_model.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace vs::test {
 
+/// Work an odeint run did: accepted steps and right-hand-side evaluations (rejected trial steps included).
+struct OdeintWork {
+  int64_t steps = 0;
+  int64_t rhs_evals = 0;
+};
+
 /// Contacts of one lane over transient + record excitation periods from rest, integrated with dense-output
 /// Dormand-Prince at absolute and relative tolerance tol (on the state scaled to O(1)), g's sign checked at every
-/// step end and crossings located by bisection; returns the contacts the kernel would record, in time order.
+/// step end and crossings located by bisection; returns the contacts the kernel would record, in time order, and
+/// adds the run's work to *work when given.
 std::vector<ImpactRecord> odeint_impacts(const ModalModel& model, const LaneSpec& lane, int transient, int record,
-                                         double tol);
+                                         double tol, OdeintWork* work = nullptr);
 
 } // namespace vs::test
