@@ -62,3 +62,11 @@ if(BENCH_SOURCES)
   set_source_files_properties(bench/peak_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
   target_link_libraries(vibrosweep_bench PRIVATE vibrosweep_core benchmark::benchmark Boost::headers)
 endif()
+
+# "Where methods fail" studies (docs/performance.md): CSVs for tools/methods-fail; reuses the tests' odeint oracle
+# and naive mode shapes.
+add_executable(vibrosweep_failstudy bench/failstudy/methods_fail_study.cpp tests/support/odeint_oracle.cpp
+               tests/support/naive_shapes.cpp)
+target_include_directories(vibrosweep_failstudy PRIVATE tests)
+target_link_libraries(vibrosweep_failstudy PRIVATE vibrosweep_core Boost::headers)
+target_compile_definitions(vibrosweep_failstudy PRIVATE BOOST_BIND_GLOBAL_PLACEHOLDERS)
