@@ -1,0 +1,93 @@
+// Where methods fail, stiff contact: as k grows from 1e5 to 1e10 N/m the explicit integrator (Boost.Odeint's
+// Dormand-Prince on the same switched modal equations) needs more and more steps, while the closed-form kernel keeps
+// its fixed grid and still agrees with it. Work is counted here; seconds are measured in bench/bench_stiff.cpp.
+#include "kernels/kernel_api.hpp"
+#include "model/modes.hpp"
+#include "model/params.hpp"
+#include "support/odeint_oracle.hpp"
+
+#include "support/lane_fixtures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+namespace vs::test {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kRecord = 20; // periods from rest, all recorded
+constexpr double kTol = 1e-11;
+
+// The paper set with N = 8 and contact stiffness k.
+ModalModel model_at(double k) {
+  Params p = paper2007();
+  p.modes = 8;
+  p.contact.k = k;
+  return solve_modes(p).modal();
+}
+
+// Largest |difference| of contact times and durations (in periods) and impulses (relative to the largest) of two
+// contact lists of equal length.
+double max_difference(const std::vector<ImpactRecord>& a, const std::vector<ImpactRecord>& b, double period) {
+  double scale = 0, worst = 0;
+  for (const ImpactRecord& r : b) scale = std::max(scale, std::abs(r.impulse_star));
+  for (size_t i = 0; i < b.size(); ++i) {
+    worst = std::max(worst, std::abs(a[i].time_star - b[i].time_star) / period);
+    worst = std::max(worst, std::abs(a[i].duration_star - b[i].duration_star) / period);
+    worst = std::max(worst, std::abs(a[i].impulse_star - b[i].impulse_star) / scale);
+  }
+  return worst;
+}
+
+TEST(FailStiff, OdeintStepsGrowWithStiffnessKernelAgrees) {
+  // omega* 1.9 and 2.7 from rest (over 20 periods the trajectories are not yet sensitive to rounding: at k = 1e9
+  // omega* 1.3 splits by precision and step grid after some 35 periods, so it is left out). The kernel (double,
+  // 32 steps per period) against the long double reference (512 steps, safety 2) and against odeint.
+  const std::vector<LaneSpec> lanes = {LaneSpec{.omega_star = 1.9}, LaneSpec{.omega_star = 2.7}};
+  int64_t previous = 0, first = 0;
+  for (double k : {1e5, 1e7, 1e9, 1e10}) {
+    const ModalModel m = model_at(k);
+    KernelConfig cfg;
+    cfg.transient = 0;
+    cfg.record = kRecord;
+    KernelConfig ref_cfg = cfg;
+    ref_cfg.steps_per_period = 512;
+    ref_cfg.safety = 2;
+    LaneResults got, ref;
+    run_lanes(m, lanes, cfg, Precision::Double, Target::Scalar, got);
+    run_lanes(m, lanes, ref_cfg, Precision::LongDouble, Target::Scalar, ref);
+    OdeintWork work;
+    double kernel_err = 0, odeint_err = 0;
+    for (size_t l = 0; l < lanes.size(); ++l) {
+      SCOPED_TRACE(testing::Message() << "k = " << k << ", omega* = " << lanes[l].omega_star);
+      ASSERT_EQ(got.status[l], kLaneOk);
+      const auto want = odeint_impacts(m, lanes[l], 0, kRecord, kTol, &work);
+      const auto have = lane_impacts(got, l), best = lane_impacts(ref, l);
+      ASSERT_EQ(have.size(), best.size());
+      ASSERT_EQ(want.size(), best.size());
+      ASSERT_GE(have.size(), 5u);
+      const double period = 2 * kPi / lanes[l].omega_star;
+      kernel_err = std::max(kernel_err, max_difference(have, best, period));
+      odeint_err = std::max(odeint_err, max_difference(want, best, period));
+    }
+    std::printf("[stiff] k = %.0e: odeint %lld steps, %lld RHS evaluations, error %.1e; kernel %d steps per period, "
+                "error %.1e\n",
+                k, static_cast<long long>(work.steps), static_cast<long long>(work.rhs_evals), odeint_err,
+                cfg.steps_per_period, kernel_err);
+    EXPECT_LT(kernel_err, 1e-9);
+    EXPECT_LT(odeint_err, 1e-4);
+    EXPECT_GT(work.steps, previous) << "odeint's steps do not grow at k = " << k;
+    EXPECT_GE(work.rhs_evals, 6 * work.steps); // Dormand-Prince: 6 new stages per accepted step
+    if (previous == 0) first = work.steps;
+    previous = work.steps;
+  }
+  EXPECT_GT(previous, 5 * first) << "k = 1e10 against 1e5";
+}
+
+} // namespace
+} // namespace vs::test
