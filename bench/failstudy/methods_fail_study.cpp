@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <omp.h>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -118,12 +119,14 @@ void grazing(const std::string& dir) {
 // 2. Stiff contact: per lane-period, odeint's (tol 1e-10) steps and seconds against the kernel's as k grows (3 lanes;
 // 40 periods from rest), and the contacts of the first 40 periods of each beside the
 // long double reference (512 steps per period, safety 2). The kernel's time is the mean of 10 repeats of the same
-// 40 periods (a 400-period run of omega* 1.3 at k = 1e10 does not end: see the section in docs/performance.md).
+// 40 periods on one thread (a 400-period run of omega* 1.3 at k = 1e10 does not end: see the section in docs/performance.md).
 void stiff(const std::string& dir) {
   FILE* f = std::fopen((dir + "/methods-fail-stiff.csv").c_str(), "w");
   std::fprintf(f, "k,odeint_steps_per_lp,odeint_rhs_per_lp,odeint_s_per_lp,kernel_steps_per_lp,kernel_s_per_lp,"
                   "contacts_odeint,contacts_kernel,contacts_reference\n");
   const int transient = 20, record = 20, repeats = 10;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1); // 3 lanes are one block: a second thread only waits
   for (const double k : {1e5, 1e6, 1e7, 1e8, 1e9, 1e10}) {
     const ModalModel m = model_of(8, k);
     std::vector<LaneSpec> lanes;
@@ -153,6 +156,7 @@ void stiff(const std::string& dir) {
                 k, work.steps / lane_periods, t_ode, cfg.steps_per_period, t_k, static_cast<long long>(n_ode),
                 got.impacts.size(), ref.impacts.size());
   }
+  omp_set_num_threads(threads);
   std::fclose(f);
 }
 
@@ -241,7 +245,7 @@ void low_damping(const std::string& dir) {
   for (const double xi : {1e-2, 1e-3, 1e-4}) {
     std::vector<LaneSpec> lanes;
     for (const double w : omegas) lanes.push_back(LaneSpec{.omega_star = w, .xi0 = xi, .xi1 = xi});
-    for (const int transient : {100, 300, 1000, 3000, 10000, 30000}) {
+    for (const int transient : {100, 300, 1000, 3000, 10000, 30000, 100000}) {
       KernelConfig cfg;
       cfg.transient = transient;
       cfg.record = 2 * ac.pmax;
