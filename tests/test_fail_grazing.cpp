@@ -31,6 +31,7 @@ std::vector<LaneSpec> grazing_lanes() {
   return lanes;
 }
 
+// kTransient + kRecord periods of the lanes at a step density, detector safety factor, precision and target.
 LaneResults run(const ModalModel& m, const std::vector<LaneSpec>& lanes, int steps, double safety, Precision prec,
                 Target target) {
   KernelConfig cfg;

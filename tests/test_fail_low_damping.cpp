@@ -15,15 +15,17 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 namespace vs::test {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// 7 lanes of the paper set (no SIMD width divides 7): P-1 .. P-3 orbits with and without fractional harmonics.
+// 7 lanes of the paper set (no SIMD width divides 7): settled P-1, P-2, P-3 and (at xi = 1e-3) P-5 orbits.
 const std::vector<double> kOmegas = {0.8, 1.36, 1.7, 2.04, 2.3, 2.5, 3.0};
 
+// The paper set with N = 8, solved once.
 const ModalModel& model() {
   static const ModalModel m = [] {
     Params p = paper2007();
@@ -33,12 +35,13 @@ const ModalModel& model() {
   return m;
 }
 
-// Damping xi in both states, transient periods, a record of 2 pmax periods; the period of each lane and the run.
+// The period detect_period reports for each lane, and the run it read.
 struct Detected {
   std::vector<int> period;
   LaneResults run;
 };
 
+// Damping xi in both states, `transient` periods, then a record of 2 pmax periods (the ring the detector reads).
 Detected detect(double xi, int transient) {
   const AnalysisConfig ac;
   std::vector<LaneSpec> lanes;
