@@ -91,7 +91,7 @@ void grazing(const std::string& dir) {
   ref_cfg.safety = 2;
   const LaneResults ref = run(m, lanes, ref_cfg, Precision::LongDouble, Target::Scalar);
   FILE* f = std::fopen((dir + "/methods-fail-grazing.csv").c_str(), "w");
-  std::fprintf(f, "detector,steps_per_period,lanes,lanes_missed,contacts_ref,contacts_found,count_equal_lanes\n");
+  std::fprintf(f, "detector,steps_per_period,lanes,lanes_missed,contacts_ref,contacts_found,count_equal_lanes,omega_g\n");
   for (const double safety : {0.0, 1.0})
     for (const int steps : {8, 16, 32, 64, 128, 256}) {
       KernelConfig c = cfg;
@@ -107,8 +107,8 @@ void grazing(const std::string& dir) {
         total_ref += b.size();
         total_got += a.size();
       }
-      std::fprintf(f, "%s,%d,%zu,%d,%lld,%lld,%d\n", safety == 0 ? "sign_check" : "vibrosweep", steps, lanes.size(),
-                   missed, static_cast<long long>(total_ref), static_cast<long long>(total_got), equal);
+      std::fprintf(f, "%s,%d,%zu,%d,%lld,%lld,%d,%.10f\n", safety == 0 ? "sign_check" : "vibrosweep", steps,
+                   lanes.size(), missed, static_cast<long long>(total_ref), static_cast<long long>(total_got), equal, lo);
       std::printf("grazing %-10s %3d steps/period: %d of %zu lanes miss a contact; contacts %lld of %lld\n",
                   safety == 0 ? "sign_check" : "vibrosweep", steps, missed, lanes.size(),
                   static_cast<long long>(total_got), static_cast<long long>(total_ref));
