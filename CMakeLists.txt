@@ -62,3 +62,9 @@ if(BENCH_SOURCES)
   set_source_files_properties(bench/peak_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
   target_link_libraries(vibrosweep_bench PRIVATE vibrosweep_core benchmark::benchmark Boost::headers)
 endif()
+
+# The speed-accuracy study behind docs/perf/speed-accuracy.png (tools/speed-accuracy runs it).
+file(GLOB TRADEOFF_SOURCES CONFIGURE_DEPENDS bench/tradeoff/*.cpp)
+add_executable(vibrosweep_tradeoff ${TRADEOFF_SOURCES} bench/paper_workload.cpp tests/support/odeint_oracle.cpp)
+target_include_directories(vibrosweep_tradeoff PRIVATE tests)
+target_link_libraries(vibrosweep_tradeoff PRIVATE vibrosweep_core CLI11::CLI11 Boost::headers)
