@@ -1,5 +1,6 @@
 // Throughput of a sweep of the paper preset through the ensemble kernel: lane-periods, contact events and flops per
-// second for the scalar reference and the widest SIMD target, in double and float, on 1 and 2 threads.
+// second for the scalar reference and the widest SIMD target, in double and float, on 1 and 2 threads; and the
+// scaling curves in lanes, periods and modes.
 #include "bench/flop_count.hpp"
 #include "bench/paper_workload.hpp"
 #include "sweep/sweep.hpp"
@@ -8,6 +9,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace vs::bench {
@@ -73,6 +75,24 @@ const bool registered = [] {
         for (int64_t lanes : {16384, 65536}) b->Args({kind[0], kind[1], threads, 2, lanes, 2});
       b->UseRealTime()->Unit(benchmark::kMillisecond);
     }
+  return true;
+}();
+
+// The scaling curves of tools/perf-report (docs/perf/scaling-*.png): the SIMD double sweep on 1 thread with one knob
+// varied and the others fixed, so that the mix of start-from-rest and steady periods is the same along a curve.
+// BM_ScaleLanes: 64 .. 65536 lanes at N = 8, 10 periods; BM_ScalePeriods: 10 .. 160 periods of 1024 lanes at N = 8;
+// BM_ScaleModes: N = 2 .. 32 at 512 lanes, 80 periods (the first periods from rest cost more the more modes are
+// excited; over 80 periods they weigh little). Arguments and counters as BM_Sweep.
+const bool registered_scaling = [] {
+  const auto best = static_cast<int64_t>(best_target());
+  const std::vector<std::string> names = {"target", "prec", "threads", "modes", "lanes", "periods"};
+  auto* lanes = benchmark::RegisterBenchmark("BM_ScaleLanes", BM_Sweep)->ArgNames(names);
+  for (int64_t n = 64; n <= 65536; n *= 4) lanes->Args({best, 0, 1, 8, n, 10});
+  auto* periods = benchmark::RegisterBenchmark("BM_ScalePeriods", BM_Sweep)->ArgNames(names);
+  for (int64_t p = 10; p <= 160; p *= 2) periods->Args({best, 0, 1, 8, 1024, p});
+  auto* modes = benchmark::RegisterBenchmark("BM_ScaleModes", BM_Sweep)->ArgNames(names);
+  for (int64_t n : {2, 4, 8, 12, 16, 24, 32}) modes->Args({best, 0, 1, n, 512, 80});
+  for (auto* b : {lanes, periods, modes}) b->UseRealTime()->Unit(benchmark::kMillisecond);
   return true;
 }();
 
