@@ -65,6 +65,25 @@ def fits(cs):
     return out
 
 
+def kind_of(slope):
+    """'sub-linear' below 0.9, 'linear within noise' up to 1.1, else 'faster than linear'."""
+    return "sub-linear" if slope < 0.9 else "linear within noise" if slope <= 1.1 else "faster than linear"
+
+
+def verdicts(fit):
+    """One sentence per curve, from the slopes: is the cost linear in lanes and periods, at most linear in N?"""
+    names = {"lanes": "Lanes", "periods": "Periods", "modes": "Modes N"}
+    out = []
+    for name, f in fit.items():
+        text = (f"{names[name]}: over {f['x_min']} .. {f['x_max']} {kind_of(f['slope'])} (slope {f['slope']:.2f}), "
+                f"in the upper half {kind_of(f['slope_upper'])} (slope {f['slope_upper']:.2f})")
+        if name == "periods":
+            text += (f"; the first periods from rest cost more than steady ones, like {f['fixed_in_x']:.3g} extra "
+                     "periods")
+        out.append(text + ".")
+    return out
+
+
 def fixed_text(fixed, kind):
     """'avx512 double, 1 thread, N = 8, 10 periods' from the fixed arguments."""
     parts = [kind, f"{fixed['threads']} thread{'s' if fixed['threads'] != 1 else ''}"]
@@ -112,8 +131,8 @@ def plot(cs, fit, out_dir, kind):
     return paths
 
 
-def markdown(cs, fit, kind, doc_dir, paths, fmt):
-    """The '### Scaling' part of the generated section (pictures linked relative to the doc's folder)."""
+def markdown(cs, fit, kind, fmt):
+    """The '### Scaling' part of the generated section (the pictures are linked from the doc's text)."""
     if not cs:
         return []
     L = ["### Scaling in lanes, periods and modes", "",
@@ -122,7 +141,8 @@ def markdown(cs, fit, kind, doc_dir, paths, fmt):
          "curve, and 80 periods for the modes so that the start, whose cost grows with N, weighs little). "
          "Slope: least-squares slope of log(time) against log(size), over all points and over the upper half; "
          "1 is linear. Fixed cost: a / b of the straight-line fit time = a + b size (relative residuals), in units of "
-         "the size: the extra cost of the first periods from rest shows up as a fixed cost in periods.", "",
+         "the size: the extra cost of the first periods from rest shows up as a fixed cost in periods. Pictures: "
+         "docs/perf/scaling-*.png.", "",
          "| Curve | Fixed | Range | Lane-periods/s (min .. max size) | Slope | Slope, upper half | Fixed cost |",
          "|---|---|---|---|---|---|---|"]
     for name, c in cs.items():
@@ -131,7 +151,6 @@ def markdown(cs, fit, kind, doc_dir, paths, fmt):
                  f"{fmt(p[0][2])} .. {fmt(p[-1][2])} | {f['slope']:.3f} | {f['slope_upper']:.3f} | "
                  f"{fmt(f['fixed_in_x'])} {CURVES[name][1]} |")
     L.append("")
-    for name in cs:
-        L.append(f"![{CURVES[name][0]}]({os.path.relpath(paths[name], doc_dir)})")
-        L.append("")
+    L += [f"- {v}" for v in verdicts(fit)]
+    L.append("")
     return L
