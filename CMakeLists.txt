@@ -68,3 +68,5 @@ file(GLOB TRADEOFF_SOURCES CONFIGURE_DEPENDS bench/tradeoff/*.cpp)
 add_executable(vibrosweep_tradeoff ${TRADEOFF_SOURCES} bench/paper_workload.cpp tests/support/odeint_oracle.cpp)
 target_include_directories(vibrosweep_tradeoff PRIVATE tests)
 target_link_libraries(vibrosweep_tradeoff PRIVATE vibrosweep_core CLI11::CLI11 Boost::headers)
+# tests/test_tradeoff.cpp checks the study's error measure and Pareto front.
+target_sources(vibrosweep_tests PRIVATE bench/tradeoff/lane_error.cpp bench/tradeoff/pareto.cpp)

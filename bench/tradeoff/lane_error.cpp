@@ -9,12 +9,14 @@ namespace vs::tradeoff {
 
 namespace {
 
-// Largest impulse and time differences of one lane (time as a fraction of the period) with ref contact k paired
-// with got contact k, or (shift = true) with the got contact nearest to its time + m periods.
+// Largest impulse and time differences of one lane's contacts (time as a fraction of the period).
 struct LaneDiff {
   double impulse = 0, time = 0;
+  size_t compared = 0; ///< reference contacts that had a partner
 };
 
+// The differences with ref contact k paired with got contact k, or (shift) with the got contact nearest to its time
+// + offset + m periods (reference contacts whose shifted time lies beyond got's record are skipped).
 LaneDiff lane_diff(const std::vector<ImpactRecord>& got, const std::vector<ImpactRecord>& ref, double period,
                    double offset, bool shift, int m) {
   LaneDiff d;
@@ -30,6 +32,7 @@ LaneDiff lane_diff(const std::vector<ImpactRecord>& got, const std::vector<Impac
     }
     d.impulse = std::max(d.impulse, std::abs(got[j].impulse_star - ref[k].impulse_star));
     d.time = std::max(d.time, std::abs(got[j].time_star - want) / period);
+    ++d.compared;
   }
   return d;
 }
@@ -53,14 +56,17 @@ RunError run_error(const Impacts& got, const Impacts& ref, const std::vector<int
     }
     if (ref[l].empty()) continue;
     const double period = 2 * std::numbers::pi / lanes[l].omega_star; // in t*
-    const int p = pairing.period ? std::max((*pairing.period)[l], 1) : 1;
-    LaneDiff best{0, std::numeric_limits<double>::infinity()};
-    for (int m = 1 - p; m < p; ++m) {
-      const LaneDiff d = lane_diff(got[l], ref[l], period, pairing.offset * period, pairing.period != nullptr, m);
-      if (d.time < best.time) best = d;
-    }
     double scale = 0;
     for (const ImpactRecord& r : ref[l]) scale = std::max(scale, std::abs(r.impulse_star));
+    const int p = pairing.period ? std::max((*pairing.period)[l], 1) : 1;
+    // The shift whose worse relative error is smallest, among those that pair at least half the contacts.
+    LaneDiff best;
+    double best_score = std::numeric_limits<double>::infinity();
+    for (int m = 1 - p; m < p; ++m) {
+      const LaneDiff d = lane_diff(got[l], ref[l], period, pairing.offset * period, pairing.period != nullptr, m);
+      const double score = std::max(d.time, scale > 0 ? d.impulse / scale : 0.0);
+      if (2 * d.compared >= ref[l].size() && score < best_score) best = d, best_score = score;
+    }
     if (scale > 0) e.impulse_rel = std::max(e.impulse_rel, best.impulse / scale);
     e.time_rel = std::max(e.time_rel, best.time);
   }

@@ -26,8 +26,9 @@ struct Pairing {
   const std::vector<int32_t>* status = nullptr; ///< per lane; a lane not kLaneOk counts as mismatched
   int offset = 0; ///< `got`'s clock runs this many periods ahead of the reference's (from rest against settled)
   /// Per lane, the response period p of a P-p orbit; when given, each reference contact is paired with the nearest
-  /// one of `got` after a shift by m whole periods, |m| < p, the m with the smallest largest time difference: two
-  /// runs of different models can settle on different phases of the same P-p orbit. Otherwise k pairs with k.
+  /// one of `got` after a shift by m whole periods, |m| < p, the m whose larger relative error (time or impulse) is
+  /// smallest among those that pair at least half the contacts: two runs of different models can settle on
+  /// different phases of the same P-p orbit. Otherwise contact k pairs with contact k.
   const std::vector<int32_t>* period = nullptr;
 };
 
