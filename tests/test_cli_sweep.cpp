@@ -132,12 +132,17 @@ TEST(CliSweep, InterruptKeepsFinishedLanes) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
-  kill(pid, SIGINT);
+  // The signal must arrive while lanes are being computed: before the handlers are installed (setup is slow on a
+  // loaded machine) it ends the process, before the first chunk finishes nothing is kept. Retry later then.
   int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  for (int delay_ms : {2500, 8000, 20000}) {
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGINT);
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    if (WIFEXITED(status) && std::filesystem::exists(out) && read_sweep(out).lanes_done > 0) break;
+  }
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
   ASSERT_TRUE(std::filesystem::exists(out));
