@@ -34,8 +34,9 @@ std::vector<std::string> split(const std::string& s, char sep) {
 // Lanes per kernel call: small enough for prompt progress and interruption, large enough for both threads.
 constexpr int64_t kChunkLanes = 512;
 
-// Pads the results of an interrupted run with lanes marked not run.
-void finish(SweepResult& r, int64_t n, int N, const KernelConfig& cfg) {
+} // namespace
+
+void pad_not_run(SweepResult& r, int64_t n, int N, const KernelConfig& cfg) {
   const auto done = static_cast<int64_t>(r.lanes.status.size());
   r.complete = done == n;
   r.lanes.offsets.resize(n + 1, r.lanes.offsets.back());
@@ -51,8 +52,7 @@ void finish(SweepResult& r, int64_t n, int N, const KernelConfig& cfg) {
   r.lanes.strobe_state.resize(static_cast<size_t>(n) * cfg.strobe, 0);
 }
 
-// Lane c of a results set, as a one-lane results set.
-LaneResults lane_of(const LaneResults& r, int c, int N, const KernelConfig& cfg) {
+LaneResults lane_of(const LaneResults& r, int64_t c, int N, const KernelConfig& cfg) {
   LaneResults o;
   o.offsets = {0, r.offsets[c + 1] - r.offsets[c]};
   o.impacts.assign(r.impacts.begin() + r.offsets[c], r.impacts.begin() + r.offsets[c + 1]);
@@ -69,8 +69,6 @@ LaneResults lane_of(const LaneResults& r, int c, int N, const KernelConfig& cfg)
   o.strobe_state.assign(r.strobe_state.begin() + c * cfg.strobe, r.strobe_state.begin() + (c + 1) * cfg.strobe);
   return o;
 }
-
-} // namespace
 
 std::vector<double> parse_omega_grid(const std::string& text) {
   const auto parts = split(text, ':');
@@ -127,7 +125,7 @@ SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lane
     r.lanes_done = last;
     if (progress) progress(last, n, elapsed());
   }
-  finish(r, n, model.modes, spec.kernel);
+  pad_not_run(r, n, model.modes, spec.kernel);
   r.seconds = elapsed();
   return r;
 }
@@ -183,7 +181,7 @@ SweepResult run_continuation(const ModalModel& model, const std::vector<LaneSpec
     out.lanes.offsets.assign(1, 0);
     out.lanes_done = 0;
   }
-  finish(out, n, N, spec.kernel);
+  pad_not_run(out, n, N, spec.kernel);
   out.seconds = elapsed();
   return out;
 }

@@ -48,6 +48,12 @@ SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lane
                       const std::atomic<bool>& stop, const ProgressFn& progress,
                       const std::vector<LaneStart>* starts = nullptr);
 
+/// Pads the results of an interrupted run to n lanes with lanes marked not run, and sets `complete`.
+void pad_not_run(SweepResult& r, int64_t n, int N, const KernelConfig& cfg);
+
+/// Lane c of a results set, as a one-lane results set (append_results puts lanes back together).
+LaneResults lane_of(const LaneResults& r, int64_t c, int N, const KernelConfig& cfg);
+
 /// Stepped-sine continuation: `chains` independent chains, each over `steps` frequencies; lane (c, i) is
 /// lanes[c * steps + i], and step i of every chain starts from the final state of step i - 1 (visited in
 /// ascending omega* for up, descending for down; the first step from its lane's entry of `first`, or rest). One kernel call per step
