@@ -8,13 +8,17 @@ void ParamOptions::add_to(CLI::App& app) {
   app.add_option("--preset", preset, "built-in parameter set (paper2007)");
   app.add_option("--config", config, "TOML parameter file");
   app.add_option("--set", sets, "override, section.key=value (repeatable)");
-  app.add_option("--modes", modes, "modes per state (overrides model.modes)");
+  app.add_option("--modes", modes,
+                 allow_auto_modes ? "modes per state (overrides model.modes), or auto: the smallest converged count"
+                                  : "modes per state (overrides model.modes)");
 }
-
 
 Params ParamOptions::load() const {
   std::vector<std::string> all = sets;
-  if (modes != 0) all.push_back("model.modes=" + std::to_string(modes));
+  if (auto_modes() && !allow_auto_modes)
+    throw UsageError("--modes = auto: only sweep chooses the mode count; give a number in [1, " +
+                     std::to_string(kMaxModes) + "]");
+  if (!modes.empty() && !auto_modes()) all.push_back("model.modes=" + modes);
   return load_params(preset, config, all);
 }
 

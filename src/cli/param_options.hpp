@@ -14,10 +14,12 @@ namespace vs::cli {
 struct ParamOptions {
   std::string preset, config;
   std::vector<std::string> sets;
-  int modes = 0; ///< 0: keep model.modes
+  std::string modes;       ///< empty: keep model.modes; a number; or "auto" where allow_auto_modes
+  bool allow_auto_modes = false; ///< the command chooses the mode count itself for --modes auto (sweep)
 
   void add_to(CLI::App& app);
-  Params load() const; ///< throws ParamError
+  Params load() const; ///< throws ParamError, or UsageError for --modes auto where it is not allowed
+  bool auto_modes() const { return modes == "auto"; } ///< --modes auto was given
 };
 
 /// Thrown for invalid command-line values outside the parameter set; main turns it into exit code 2.

@@ -26,7 +26,7 @@ void RunOptions::add_to(CLI::App& app) {
   app.add_option("--modal", modal_file, "read modal data from this HDF5 file instead of solving the modes");
 }
 
-SweepSpec RunOptions::spec() const {
+SweepSpec RunOptions::spec(bool allow_auto) const {
   SweepSpec s;
   if (transient < 0 || transient > 100000000)
     throw UsageError("--transient = " + std::to_string(transient) + ": must be in [0, 1e8] periods");
@@ -39,12 +39,13 @@ SweepSpec RunOptions::spec() const {
   s.kernel.record = record;
   s.kernel.steps_per_period = steps;
   s.threads = threads;
-  if (precision == "double")
+  if (precision == "double" || (allow_auto && precision == "auto"))
     s.precision = Precision::Double;
   else if (precision == "float")
     s.precision = Precision::Float;
   else
-    throw UsageError("--precision = " + precision + ": must be double or float");
+    throw UsageError("--precision = " + precision +
+                     (allow_auto ? ": must be double, float or auto" : ": must be double or float"));
   const std::pair<const char*, Target> names[] = {
       {"best", Target::Best}, {"scalar", Target::Scalar}, {"sse2", Target::SSE2}, {"avx2", Target::AVX2}, {"avx512", Target::AVX512}};
   bool found = false;

@@ -23,7 +23,9 @@ struct RunOptions {
   std::string precision = "double", target = "best", modal_file;
 
   void add_to(CLI::App& app);
-  SweepSpec spec() const;                        ///< validated kernel settings; throws UsageError
+  /// Validated kernel settings; throws UsageError. With allow_auto, --precision auto is accepted (and gives Double:
+  /// the caller chooses per block).
+  SweepSpec spec(bool allow_auto = false) const;
   ModalSource modal(const Params& p) const;      ///< exact modes of p, or the --modal file
 };
 

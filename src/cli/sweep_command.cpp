@@ -1,4 +1,5 @@
 // `vibrosweep sweep`: the impact response over a grid of excitation frequencies, written to HDF5.
+#include "cli/auto_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/param_options.hpp"
 #include "cli/run_options.hpp"
@@ -28,6 +29,7 @@ struct SweepOptions {
   uint64_t seed = 1;
   double spread = 3;
   std::string continuation, chain;
+  AutoOptions autos;
 };
 
 /// Lane-level parameter that --chain varies, and its values.
@@ -98,8 +100,10 @@ std::vector<double> frequencies(const SweepOptions& o) {
 Command add_sweep_command(CLI::App& app) {
   auto opt = std::make_shared<SweepOptions>();
   CLI::App* sub = app.add_subcommand("sweep", "impact response over a grid of excitation frequencies");
+  opt->params.allow_auto_modes = true;
   opt->params.add_to(*sub);
   opt->run.add_to(*sub);
+  opt->autos.add_to(*sub);
   sub->add_option("--omega", opt->omega, "frequency grid MIN:MAX:COUNT in omega* = omega / omega_1");
   sub->add_option("--omega-list", opt->omega_list, "frequencies a,b,c in omega*");
   sub->add_option("--out", opt->out, "output HDF5 file (docs/sweep-schema.md)")->required();
@@ -114,25 +118,35 @@ Command add_sweep_command(CLI::App& app) {
   sub->add_option("--chain", opt->chain,
                   "KEY=v1,v2,...: one set of lanes per value of damping.xi0|xi1, contact.c, excitation.accel|disp");
   return {sub, [opt]() {
-            const Params p = opt->params.load();
-            SweepSpec spec = opt->run.spec();
+            Params p = opt->params.load();
+            SweepSpec spec = opt->run.spec(true);
+            const bool auto_precision = opt->run.precision == "auto";
+            opt->autos.check(opt->params.auto_modes(), auto_precision);
             spec.omega_star = frequencies(*opt);
             if (opt->analysis.pmax < 1 || opt->analysis.pmax > 1024)
               throw UsageError("--pmax = " + std::to_string(opt->analysis.pmax) + ": must be in [1, 1024]");
             if (!(opt->analysis.period_tol > 0 && opt->analysis.period_tol < 1))
               throw UsageError("--period-tol must be in (0, 1)");
             if (opt->analyze) spec.kernel = analysis_kernel(spec.kernel, opt->analysis);
+            opt->autos.precision.analysis = opt->analysis; // the label rule of --precision auto uses --pmax etc.
             check_writable(opt->out);
             if (opt->starts < 1 || opt->starts > 4096)
               throw UsageError("--starts = " + std::to_string(opt->starts) + ": must be in [1, 4096]");
             if (!(opt->spread > 0 && opt->spread <= 100)) throw UsageError("--spread must be in (0, 100]");
             if (!opt->continuation.empty() && opt->continuation != "up" && opt->continuation != "down")
               throw UsageError("--continuation = " + opt->continuation + ": must be up or down");
+            if (auto_precision && !opt->continuation.empty())
+              throw UsageError("--precision auto: not with --continuation (each step starts from the previous one)");
             const Chain chain = parse_chain(opt->chain);
             const std::vector<double> chain_values = chain.values.empty() ? std::vector<double>{0} : chain.values;
             std::vector<Params> chain_sets;
             for (double v : chain_values) chain_sets.push_back(chain.key.empty() ? p : chain_params(p, chain, v));
-            const ModalSource src = opt->run.modal(p);
+            ModalSource src;
+            ModeSelection modes_auto;
+            if (!opt->params.auto_modes())
+              src = opt->run.modal(p);
+            else if (!choose_modes(opt->run, p, spec.omega_star, spec, opt->autos.modes, opt->quiet, src, modes_auto))
+              return 128 + stop_signal(); // interrupted in the pilot: nothing to keep
             // Lane (c, k, i) = chain value c, start k, frequency i is lane (c * K + k) * n + i.
             const std::vector<double> grid = spec.omega_star;
             const int n = static_cast<int>(grid.size()), K = opt->starts, C = static_cast<int>(chain_sets.size());
@@ -153,8 +167,11 @@ Command add_sweep_command(CLI::App& app) {
             install_stop_handlers();
             ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
             const ProgressFn progress = [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); };
+            PrecisionSelection precision_auto;
             const SweepResult r =
-                opt->continuation.empty()
+                auto_precision ? run_sweep_auto_precision(src.model, lanes, spec, opt->autos.precision, stop_requested(),
+                                                          progress, K > 1 ? &starts : nullptr, precision_auto)
+                : opt->continuation.empty()
                     ? run_sweep(src.model, lanes, spec, stop_requested(), progress, K > 1 ? &starts : nullptr)
                     : run_continuation(src.model, lanes, C * K, opt->continuation == "up", spec, stop_requested(),
                                        progress, K > 1 ? &starts : nullptr);
@@ -163,6 +180,8 @@ Command add_sweep_command(CLI::App& app) {
             meta.params_toml = to_toml(p);
             meta.modal_source = src.source;
             meta.layout = {C, K, n, chain.key, chain.values, chain_index, start_index, freq_index, opt->continuation};
+            if (opt->params.auto_modes()) meta.modes_auto = &modes_auto;
+            if (auto_precision) meta.precision_auto = &precision_auto;
             std::vector<LaneAnalysis> classes;
             std::vector<Band> bands;
             MultiStart multi;
@@ -185,6 +204,7 @@ Command add_sweep_command(CLI::App& app) {
             }
             write_sweep_h5(opt->out, src.model, spec, r, meta);
             if (meta.analysis) print_bands(bands);
+            if (auto_precision && !opt->quiet) print_precision_selection(precision_auto);
             if (meta.analysis && spec.precision == Precision::Float) {
               int chaotic = 0;
               for (const LaneAnalysis& x : classes) chaotic += x.label_code == kLabelChaotic;
@@ -207,7 +227,7 @@ Command add_sweep_command(CLI::App& app) {
               std::fprintf(stderr, "%lld lanes, %lld impacts, %.2f s (%s, %s)%s\n",
                            static_cast<long long>(r.lanes_done), static_cast<long long>(r.lanes.impacts.size()),
                            r.seconds, target_name(spec.target).c_str(),
-                           spec.precision == Precision::Double ? "double" : "float",
+                           auto_precision ? "auto" : spec.precision == Precision::Double ? "double" : "float",
                            failed ? ", some lanes failed: see /lane_status" : "");
             if (!r.complete) {
               std::fprintf(stderr, "vibrosweep: interrupted; %lld of %zu lanes kept in %s (complete = 0)\n",

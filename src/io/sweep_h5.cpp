@@ -1,5 +1,6 @@
 #include "io/sweep_h5.hpp"
 
+#include "io/auto_h5.hpp"
 #include "io/h5file.hpp"
 
 namespace vs {
@@ -68,6 +69,8 @@ void write_sweep_h5(const std::string& path, const ModalModel& model, const Swee
   w.write_vector("/lane_status", std::span<const int32_t>(result.lanes.status));
   w.write_vector("/switches", std::span<const int64_t>(result.lanes.switches));
   if (meta.analysis) write_analysis(w, *meta.analysis, *meta.bands, meta.analysis_config);
+  if (meta.modes_auto) write_mode_selection(w, *meta.modes_auto);
+  if (meta.precision_auto) write_precision_selection(w, *meta.precision_auto);
   const LaneLayout& lay = meta.layout;
   if (!lay.chain_index.empty()) {
     w.write_vector("/lanes/chain_index", std::span<const int32_t>(lay.chain_index));
@@ -92,7 +95,8 @@ void write_sweep_h5(const std::string& path, const ModalModel& model, const Swee
   w.set_double_attr("/", "L", model.L);
   w.set_double_attr("/", "contact_k", model.k);
   w.set_int_attr("/", "modes", model.modes);
-  w.set_string_attr("/", "precision", spec.precision == Precision::Double ? "double" : "float");
+  w.set_string_attr("/", "precision",
+                    meta.precision_auto ? "auto" : spec.precision == Precision::Double ? "double" : "float");
   w.set_string_attr("/", "target", target_name(spec.target));
   w.set_int_attr("/", "transient", spec.kernel.transient);
   w.set_int_attr("/", "record", spec.kernel.record);

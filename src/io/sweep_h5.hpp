@@ -3,7 +3,9 @@
 
 #include "model/modal_model.hpp"
 #include "sweep/analysis.hpp"
+#include "sweep/mode_selection.hpp"
 #include "sweep/multistart.hpp"
+#include "sweep/precision_selection.hpp"
 #include "sweep/sweep.hpp"
 
 #include <string>
@@ -28,6 +30,8 @@ struct SweepMeta {
   const std::vector<LaneAnalysis>* analysis = nullptr; ///< per-lane classification, if --analyze
   const std::vector<Band>* bands = nullptr;
   AnalysisConfig analysis_config;
+  const ModeSelection* modes_auto = nullptr;          ///< evidence of --modes auto
+  const PrecisionSelection* precision_auto = nullptr; ///< per-lane precision of --precision auto
 };
 
 /// Writes the sweep atomically; an incomplete result is committed with complete = 0.
