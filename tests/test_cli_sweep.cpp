@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <spawn.h>
@@ -120,6 +122,122 @@ TEST(CliSweep, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2) << r;
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
   EXPECT_TRUE(dir.entries().empty());
+}
+
+// --modes auto: the file's mode count is the chosen one and its evidence is consistent; the sweep equals a plain
+// run with that count.
+TEST(CliSweep, ModesAutoRecordsItsEvidence) {
+  ScratchDir dir;
+  const std::vector<std::string> common = {"sweep", "--preset", "paper2007", "--set", "contact.k=3.99e7", "--set",
+                                           "damping.xi1=0.05", "--omega", "1.5:2.1:32", "--transient", "300",
+                                           "--record", "16"};
+  auto args = common;
+  args.insert(args.end(), {"--modes", "auto", "--modes-pilot", "8", "--modes-max", "16", "--out", dir.file("a.h5")});
+  const RunResult r = run_cli(args);
+  ASSERT_TRUE(r.ok()) << r;
+  EXPECT_NE(r.err.find("<- chosen"), std::string::npos) << r.err;
+  H5Reader f(dir.file("a.h5"));
+  const int64_t chosen = f.read_int_attr("/modes_auto", "chosen");
+  EXPECT_EQ(f.read_int_attr("/", "modes"), chosen);
+  EXPECT_EQ(f.read_int_attr("/modes_auto", "reference"), 16);
+  const double tol = f.read_double_attr("/modes_auto", "tol");
+  EXPECT_EQ(tol, 0.02);
+  const auto cand = f.read_doubles_attr("/modes_auto", "candidates"), err = f.read_doubles_attr("/modes_auto", "error");
+  EXPECT_EQ(cand, (std::vector<double>{2, 3, 4, 6, 8, 12, 16}));
+  ASSERT_EQ(err.size(), cand.size());
+  EXPECT_EQ(err.back(), 0);
+  for (size_t k = 0; k < cand.size(); ++k)
+    if (cand[k] >= chosen) {
+      EXPECT_LE(err[k], tol) << cand[k];
+    }
+  const auto at = std::find(cand.begin(), cand.end(), static_cast<double>(chosen)) - cand.begin();
+  ASSERT_GT(at, 0);
+  EXPECT_GT(err[at - 1], tol);
+  const auto pilot = f.read_doubles_attr("/modes_auto", "pilot_omega");
+  const auto omega = f.read_vector<double>("/omega_star");
+  EXPECT_EQ(pilot.size(), 8u);
+  for (double w : pilot) EXPECT_NE(std::find(omega.begin(), omega.end(), w), omega.end()) << w;
+  EXPECT_EQ(f.read_doubles_attr("/modes_auto", "pilot_used").size(), 8u);
+  EXPECT_NE(f.read_string_attr("/", "params_toml").find("modes = " + std::to_string(chosen)), std::string::npos);
+  args = common;
+  args.insert(args.end(), {"--modes", std::to_string(chosen), "--quiet", "--out", dir.file("b.h5")});
+  ASSERT_TRUE(run_cli(args).ok());
+  const SweepFile a = read_sweep(dir.file("a.h5")), b = read_sweep(dir.file("b.h5"));
+  EXPECT_EQ(a.offsets, b.offsets);
+  EXPECT_EQ(a.impulse, b.impulse);
+}
+
+// --precision auto without --analyze: double lanes equal the all-double run, float lanes meet --accuracy on
+// this periodic band, and the file says which lane ran in what.
+TEST(CliSweep, PrecisionAutoAgainstAllDouble) {
+  ScratchDir dir;
+  const std::vector<std::string> common = {"sweep", "--preset", "paper2007", "--omega", "1.2:1.6:96", "--transient",
+                                           "400", "--record", "20", "--quiet"};
+  auto a_args = common, d_args = common;
+  a_args.insert(a_args.end(), {"--precision", "auto", "--accuracy", "1e-4", "--out", dir.file("a.h5")});
+  d_args.insert(d_args.end(), {"--precision", "double", "--out", dir.file("d.h5")});
+  const RunResult r = run_cli(a_args);
+  ASSERT_TRUE(r.ok()) << r;
+  ASSERT_TRUE(run_cli(d_args).ok());
+  H5Reader f(dir.file("a.h5"));
+  EXPECT_EQ(f.read_string_attr("/", "precision"), "auto");
+  EXPECT_EQ(f.read_double_attr("/precision_auto", "accuracy"), 1e-4);
+  const auto used = f.read_vector<int32_t>("/precision_used", 96);
+  const auto samples = f.read_vector<int64_t>("/precision_auto/sample_lane");
+  EXPECT_EQ(static_cast<int64_t>(samples.size()), f.read_int_attr("/precision_auto", "blocks"));
+  const SweepFile a = read_sweep(dir.file("a.h5")), d = read_sweep(dir.file("d.h5"));
+  int floats = 0;
+  for (size_t l = 0; l < 96; ++l) {
+    const int64_t n = a.offsets[l + 1] - a.offsets[l];
+    ASSERT_EQ(n, d.offsets[l + 1] - d.offsets[l]) << l;
+    double scale = 0, diff = 0;
+    for (int64_t i = 0; i < n; ++i) {
+      scale = std::max(scale, d.impulse[d.offsets[l] + i]);
+      diff = std::max(diff, std::abs(a.impulse[a.offsets[l] + i] - d.impulse[d.offsets[l] + i]));
+    }
+    floats += used[l];
+    if (used[l])
+      EXPECT_LE(diff, 1e-4 * scale) << l;
+    else
+      EXPECT_EQ(diff, 0) << l;
+  }
+  EXPECT_GT(floats, 48);
+}
+
+// Bad values of the automatic options: exit 2, the option, its value and the allowed range named, no file.
+TEST(CliSweep, AutoOptionsRejectBadValues) {
+  ScratchDir dir;
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+      {{"--modes", "auto", "--modes-tol", "-1"}, {"--modes-tol", "-1", "(0, 1]"}},
+      {{"--modes", "auto", "--modes-max", "1"}, {"--modes-max", "1", "[2, 100]"}},
+      {{"--modes", "auto", "--modes-pilot", "2"}, {"--modes-pilot", "2", "[4, 1000]"}},
+      {{"--modes-tol", "0.1"}, {"--modes-tol", "--modes auto"}},
+      {{"--precision", "auto", "--accuracy", "0"}, {"--accuracy", "0", "[1e-7, 0.1]"}},
+      {{"--accuracy", "1e-3"}, {"--accuracy", "--precision auto"}},
+      {{"--precision", "fast"}, {"--precision", "fast", "double, float or auto"}},
+      {{"--modes", "fast"}, {"model.modes", "fast"}},
+      {{"--precision", "auto", "--continuation", "up"}, {"--precision auto", "--continuation"}},
+  };
+  for (const auto& [extra, needles] : cases) {
+    std::vector<std::string> args = {"sweep", "--omega", "1:2:3", "--out", dir.file("x.h5"), "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 2) << r;
+    for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' in: " << r.err;
+    EXPECT_TRUE(dir.entries().empty()) << r;
+  }
+  for (const char* cmd : {"trace", "map"}) {
+    std::vector<std::string> args = {cmd, "--modes", "auto", "--out", dir.file("t.h5")};
+    if (std::string(cmd) == "trace") args.insert(args.end(), {"--omega", "1.3"});
+    else args.insert(args.end(), {"--x", "omega:1:2:3", "--y", "contact.c:0:1e-6:2"});
+    const RunResult r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 2) << r;
+    EXPECT_NE(r.err.find("--modes = auto"), std::string::npos) << r.err;
+    EXPECT_TRUE(dir.entries().empty()) << r;
+  }
+  const RunResult r = run_cli({"trace", "--omega", "1.3", "--precision", "auto", "--out", dir.file("t.h5")});
+  EXPECT_EQ(r.exit_code, 2) << r;
+  EXPECT_NE(r.err.find("must be double or float"), std::string::npos) << r.err;
 }
 
 // SIGINT stops a long sweep between chunks: finished lanes are kept in a file marked incomplete.

@@ -53,8 +53,12 @@ bool choose_modes(const RunOptions& run, Params& p, const std::vector<double>& g
   install_stop_handlers();
   sel = select_modes(src.model, lanes_for(p, src.model.omega1, pilot), spec, cfg, stop_requested());
   if (sel.chosen == 0) return false;
-  src.model = truncate_modes(src.model, sel.chosen);
   p.modes = sel.chosen;
+  // Solved afresh for the chosen N, so the sweep is the one `--modes N` gives (a modal file is cut to N).
+  if (run.modal_file.empty())
+    src = run.modal(p);
+  else
+    src.model = truncate_modes(src.model, sel.chosen);
   if (quiet) return true;
   const int used = std::accumulate(sel.pilot_used.begin(), sel.pilot_used.end(), 0);
   std::fprintf(stderr, "modes auto: %zu pilot frequencies (%d used, %zu not periodic at N = %d), tol %g, %.2f s\n",

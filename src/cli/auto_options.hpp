@@ -25,8 +25,8 @@ private:
   CLI::Option *tol_ = nullptr, *max_ = nullptr, *pilot_ = nullptr, *accuracy_ = nullptr;
 };
 
-/// --modes auto: solves (or reads) max_modes modes, runs the pilot on the grid's pilot frequencies and cuts
-/// the model to the chosen N (p.modes follows). Prints the evidence table on stderr unless quiet. Returns
+/// --modes auto: solves (or reads) max_modes modes, runs the pilot on the grid's pilot frequencies and solves
+/// the chosen N (a modal file is cut to it); p.modes follows. Prints the evidence table on stderr unless quiet. Returns
 /// false if a stop signal interrupted the pilot.
 bool choose_modes(const RunOptions& run, Params& p, const std::vector<double>& grid, const SweepSpec& spec,
                   const ModeSelectionConfig& cfg, bool quiet, ModalSource& src, ModeSelection& sel);
