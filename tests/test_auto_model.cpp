@@ -139,19 +139,21 @@ TEST(PrecisionSelection, LaneImpulseError) {
 
 // The paper preset over 0.75 - 0.95 holds periodic bands and a chaotic window (0.82 - 0.845): with the analysis
 // ingredients, chaotic lanes run in double and equal the all-double run bit for bit, as does every double block;
-// periodic float lanes other than the samples meet the accuracy against the all-double run.
+// float lanes have the double run's period, and periodic ones other than the samples meet the accuracy.
 TEST(PrecisionSelection, AutoAgainstTheAllDoubleRun) {
   const Params p = paper2007();
   const ModalModel mm = solve_modes(p).modal();
   const std::vector<double> omega = parse_omega_grid("0.75:0.95:160");
   const std::vector<LaneSpec> lanes = lanes_for(p, mm.omega1, omega);
   AnalysisConfig ac;
+  ac.period_tol = 1e-4; // float resolves repeats to about 1e-5 (at 1e-6 the analysis rule leaves no block in float)
   SweepSpec spec;
   spec.kernel.transient = 1000;
   spec.kernel.record = 50;
   spec.kernel = analysis_kernel(spec.kernel, ac);
   const SweepResult dbl = run_sweep(mm, lanes, spec, kNoStop, nullptr);
   PrecisionSelectionConfig cfg;
+  cfg.analysis = ac;
   PrecisionSelection sel;
   const SweepResult got = run_sweep_auto_precision(mm, lanes, spec, cfg, kNoStop, nullptr, nullptr, sel);
   ASSERT_TRUE(got.complete);
@@ -178,7 +180,10 @@ TEST(PrecisionSelection, AutoAgainstTheAllDoubleRun) {
     }
     const bool sample = std::find(sel.sample_lane.begin(), sel.sample_lane.end(), static_cast<int64_t>(l)) !=
                         sel.sample_lane.end();
-    if (sample || detect_period(mm, dbl.lanes, static_cast<int>(l), spec.kernel.strobe, ac) == 0) continue;
+    // The analysis sees the same period in the float lane as in the double one.
+    const int period = detect_period(mm, dbl.lanes, static_cast<int>(l), spec.kernel.strobe, ac);
+    EXPECT_EQ(detect_period(mm, got.lanes, static_cast<int>(l), spec.kernel.strobe, ac), period) << omega[l];
+    if (sample || period == 0) continue;
     ++checked;
     ASSERT_EQ(n1 - n0, dbl.lanes.offsets[l + 1] - dbl.lanes.offsets[l]) << omega[l];
     double scale = 0, diff = 0;

@@ -17,13 +17,18 @@ template <class T> std::vector<T> subset(const std::vector<T>& v, const std::vec
   return out;
 }
 
-// A float lane that the analysis ingredients of the run (if any) show to be chaotic or not periodic.
+// A float lane that the analysis ingredients of the run (if any) show to be chaotic or not periodic, or whose
+// period at the repeat tolerance differs from the one at 100 times it: float rounding of the stroboscopic states
+// (~1e-7) then decides the period test, and the analysis would label a P-1 lane P-3 or P-4.
 bool unsafe_in_float(const ModalModel& model, const LaneResults& r, int64_t l, const KernelConfig& k,
                      const AnalysisConfig& a) {
   if (k.tangents != 1 || k.strobe == 0) return false;
   const double lam = r.lyapunov[l], err = r.lyapunov_err[l];
   if (lam > a.chaos_sigma * err && lam > a.chaos_floor) return true;
-  return detect_period(model, r, static_cast<int>(l), k.strobe, a) == 0;
+  AnalysisConfig loose = a;
+  loose.period_tol = std::min(100 * a.period_tol, 0.1);
+  const int p = detect_period(model, r, static_cast<int>(l), k.strobe, a);
+  return p == 0 || p != detect_period(model, r, static_cast<int>(l), k.strobe, loose);
 }
 
 } // namespace

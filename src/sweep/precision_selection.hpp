@@ -18,7 +18,8 @@ struct PrecisionSelectionConfig {
   double margin = 0.1;    ///< a block's sample must meet margin * accuracy, as must its neighbours' samples
   int block = 0; ///< lanes per block; 0: the float SIMD width of the target (a multiple of the double width)
   /// When the kernel runs the analysis ingredients (tangents and strobe ring): float lanes whose Benettin
-  /// exponent is chaotic or that repeat with no period <= pmax send their block to double.
+  /// exponent is chaotic, that repeat with no period <= pmax, or whose period changes when the repeat tolerance
+  /// is loosened 100 times send their block to double.
   AnalysisConfig analysis;
 };
 
