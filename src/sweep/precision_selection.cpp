@@ -54,7 +54,7 @@ SweepResult run_sweep_auto_precision(const ModalModel& model, const std::vector<
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const auto n = static_cast<int64_t>(lanes.size());
-  const int W = cfg.block > 0 ? cfg.block : batch_width(spec.target, Precision::Float);
+  const int W = batch_width(spec.target, Precision::Float);
   const int64_t blocks = (n + W - 1) / W;
   sel = PrecisionSelection{};
   sel.block = W, sel.accuracy = cfg.accuracy, sel.margin = cfg.margin;

@@ -1,5 +1,6 @@
 // `--precision auto`: float where a sampled float-against-double comparison shows the requested impulse accuracy
-// is met, double elsewhere (chaotic or ill-conditioned lanes), decided per block of consecutive lanes.
+// is met, double elsewhere (chaotic or ill-conditioned lanes), decided per block of consecutive lanes: one float
+// SIMD batch of the target (a whole number of double batches).
 #pragma once
 
 #include "kernels/kernel_api.hpp"
@@ -16,7 +17,6 @@ namespace vs {
 struct PrecisionSelectionConfig {
   double accuracy = 1e-4; ///< relative impulse accuracy asked for (lane_impulse_error against double)
   double margin = 0.1;    ///< a block's sample must meet margin * accuracy, as must its neighbours' samples
-  int block = 0; ///< lanes per block; 0: the float SIMD width of the target (a multiple of the double width)
   /// When the kernel runs the analysis ingredients (tangents and strobe ring): float lanes whose Benettin
   /// exponent is chaotic, that repeat with no period <= pmax, or whose period changes when the repeat tolerance
   /// is loosened 100 times send their block to double.
@@ -25,7 +25,7 @@ struct PrecisionSelectionConfig {
 
 /// What was decided and why.
 struct PrecisionSelection {
-  int block = 0;
+  int block = 0; ///< lanes per block
   double accuracy = 0, margin = 0;
   std::vector<int32_t> lane_float;  ///< per lane: 1 computed in float, 0 in double
   std::vector<int64_t> sample_lane; ///< per block: the lane run in both precisions
