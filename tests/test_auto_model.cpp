@@ -137,13 +137,17 @@ TEST(PrecisionSelection, LaneImpulseError) {
   EXPECT_TRUE(std::isinf(lane_impulse_error(a, 2, b, 2)));
 }
 
-// The paper preset over 0.75 - 0.95 holds periodic bands and a chaotic window (0.82 - 0.845): with the analysis
+// The paper preset over 0.74 - 0.93 holds periodic bands and a chaotic window (0.82 - 0.845): with the analysis
 // ingredients, chaotic lanes run in double and equal the all-double run bit for bit, as does every double block;
-// float lanes have the double run's period, and periodic ones other than the samples meet the accuracy.
+// float lanes have the double run's period, and periodic ones other than the samples meet the accuracy. Without
+// the analysis ingredients the chaotic lanes still run in double.
 TEST(PrecisionSelection, AutoAgainstTheAllDoubleRun) {
   const Params p = paper2007();
   const ModalModel mm = solve_modes(p).modal();
-  const std::vector<double> omega = parse_omega_grid("0.75:0.95:160");
+  // Lanes 160 - 287 of the grid 0.5:3.5:2000, in the same blocks of 16 as in the whole sweep, whose probes
+  // (lanes 216 and 232) miss the chaotic window between them.
+  const std::vector<double> all = parse_omega_grid("0.5:3.5:2000");
+  const std::vector<double> omega(all.begin() + 160, all.begin() + 288);
   const std::vector<LaneSpec> lanes = lanes_for(p, mm.omega1, omega);
   AnalysisConfig ac;
   ac.period_tol = 1e-4; // float resolves repeats to about 1e-5 (at 1e-6 the analysis rule leaves no block in float)
@@ -195,6 +199,19 @@ TEST(PrecisionSelection, AutoAgainstTheAllDoubleRun) {
   }
   EXPECT_GT(chaotic, 3);
   EXPECT_GT(checked, 40);
+  // Without the analysis ingredients the repeat rule alone keeps the chaotic lanes in double, bit for bit.
+  SweepSpec plain = spec;
+  plain.kernel.tangents = plain.kernel.strobe = 0;
+  const SweepResult plain_dbl = run_sweep(mm, lanes, plain, kNoStop, nullptr);
+  PrecisionSelection plain_sel;
+  const SweepResult plain_got = run_sweep_auto_precision(mm, lanes, plain, cfg, kNoStop, nullptr, nullptr, plain_sel);
+  EXPECT_GT(std::count(plain_sel.lane_float.begin(), plain_sel.lane_float.end(), 1), 0);
+  for (size_t l = 0; l < lanes.size(); ++l) {
+    if (!(dbl.lanes.lyapunov[l] > ac.chaos_sigma * dbl.lanes.lyapunov_err[l] && dbl.lanes.lyapunov[l] > ac.chaos_floor))
+      continue;
+    EXPECT_EQ(plain_sel.lane_float[l], 0) << omega[l];
+    EXPECT_EQ(lane_impulse_error(plain_got.lanes, l, plain_dbl.lanes, l), 0) << omega[l];
+  }
 }
 
 } // namespace

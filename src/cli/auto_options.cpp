@@ -87,7 +87,7 @@ void print_precision_selection(const PrecisionSelection& sel) {
   const int64_t fl = std::accumulate(sel.lane_float.begin(), sel.lane_float.end(), int64_t{0});
   std::fprintf(stderr,
                "precision auto: %lld of %lld blocks of %d lanes in float (%.1f%% of lanes), accuracy %g; %lld sent "
-               "back to double by the analysis\n",
+               "back to double after the float pass\n",
                static_cast<long long>(fb), static_cast<long long>(blocks), sel.block,
                sel.lane_float.empty() ? 0.0 : 100.0 * static_cast<double>(fl) / static_cast<double>(sel.lane_float.size()),
                sel.accuracy, static_cast<long long>(sel.blocks_forced));

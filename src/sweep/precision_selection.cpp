@@ -17,12 +17,33 @@ template <class T> std::vector<T> subset(const std::vector<T>& v, const std::vec
   return out;
 }
 
-// A float lane that the analysis ingredients of the run (if any) show to be chaotic or not periodic, or whose
+// Whether the recorded impulses of lane l repeat, to tol of the lane's largest, with a cycle of at most 32
+// impacts seen at least twice (a lane without impacts repeats trivially).
+bool impulses_repeat(const LaneResults& r, int64_t l, double tol) {
+  const ImpactRecord* imp = r.impacts.data() + r.offsets[l];
+  const int64_t count = r.offsets[l + 1] - r.offsets[l];
+  if (count == 0) return true;
+  double scale = 0;
+  for (int64_t k = 0; k < count; ++k) scale = std::max(scale, std::abs(imp[k].impulse_star));
+  for (int64_t q = 1; q <= std::min<int64_t>(32, count / 2); ++q) {
+    bool repeats = true;
+    for (int64_t k = 0; k + q < count && repeats; ++k)
+      repeats = std::abs(imp[k + q].impulse_star - imp[k].impulse_star) <= tol * scale;
+    if (repeats) return true;
+  }
+  return false;
+}
+
+// A float lane whose recorded impulses do not repeat to 10 x accuracy (chaotic, quasi-periodic or still drifting:
+// float rounding is then not bounded by a stable orbit), or that the analysis ingredients of the run (if any)
+// show to be chaotic or not periodic, or whose
 // period at the repeat tolerance differs from the one at 100 times it: float rounding of the stroboscopic states
 // (~1e-7) then decides the period test, and the analysis would label a P-1 lane P-3 or P-4.
 bool unsafe_in_float(const ModalModel& model, const LaneResults& r, int64_t l, const KernelConfig& k,
-                     const AnalysisConfig& a) {
+                     const PrecisionSelectionConfig& cfg) {
+  if (r.status[l] != kLaneOk || !impulses_repeat(r, l, 10 * cfg.accuracy)) return true;
   if (k.tangents != 1 || k.strobe == 0) return false;
+  const AnalysisConfig& a = cfg.analysis;
   const double lam = r.lyapunov[l], err = r.lyapunov_err[l];
   if (lam > a.chaos_sigma * err && lam > a.chaos_floor) return true;
   AnalysisConfig loose = a;
@@ -96,7 +117,7 @@ SweepResult run_sweep_auto_precision(const ModalModel& model, const std::vector<
     if (!sel.block_float[b] || !rest_f.complete) continue;
     bool unsafe = false;
     for (int64_t l = b * W; l < std::min(n, (b + 1) * W) && !unsafe; ++l)
-      unsafe = unsafe_in_float(model, rest_f.lanes, at[l], spec.kernel, cfg.analysis);
+      unsafe = unsafe_in_float(model, rest_f.lanes, at[l], spec.kernel, cfg);
     if (unsafe) sel.block_float[b] = 0, ++sel.blocks_forced;
   }
   // Phase 3: every lane of a double block in double: in the same SIMD batch slots as in an all-double run, so

@@ -17,7 +17,8 @@ namespace vs {
 struct PrecisionSelectionConfig {
   double accuracy = 1e-4; ///< relative impulse accuracy asked for (lane_impulse_error against double)
   double margin = 0.1;    ///< a block's sample must meet margin * accuracy, as must its neighbours' samples
-  /// When the kernel runs the analysis ingredients (tangents and strobe ring): float lanes whose Benettin
+  /// After the float pass, a float lane whose recorded impulses do not repeat to 10 x accuracy with a cycle of
+  /// at most 32 impacts sends its block to double. When the kernel also runs the analysis ingredients (tangents and strobe ring): float lanes whose Benettin
   /// exponent is chaotic, that repeat with no period <= pmax, or whose period changes when the repeat tolerance
   /// is loosened 100 times send their block to double.
   AnalysisConfig analysis;
@@ -31,7 +32,7 @@ struct PrecisionSelection {
   std::vector<int64_t> sample_lane; ///< per block: the lane run in both precisions
   std::vector<double> sample_error; ///< per block: the sample's float error (inf: impacts or status differ)
   std::vector<int32_t> block_float; ///< per block: 1 float
-  int64_t blocks_forced = 0;        ///< float blocks sent back to double by the analysis rule
+  int64_t blocks_forced = 0;        ///< float blocks sent back to double by the repeat or the analysis rule
 };
 
 /// max_k |I*_k(a) - I*_k(b)| / max_k |I*_k(b)| over the recorded impacts of lane la of a and lane lb of b;
@@ -40,7 +41,7 @@ double lane_impulse_error(const LaneResults& a, size_t la, const LaneResults& b,
 
 /// Runs every lane like run_sweep, each block in float or double: first the middle lane of each block runs in
 /// both as a probe; a block is float when its sample's error and those of the neighbouring blocks' samples are
-/// all <= margin * accuracy (and the analysis rule finds no unsafe lane in it). Double blocks give exactly the
+/// all <= margin * accuracy (and the repeat and analysis rules find no unsafe lane in it). Double blocks give the
 /// all-double results. Lanes not run after an interruption keep run_sweep's prefix rule.
 SweepResult run_sweep_auto_precision(const ModalModel& model, const std::vector<LaneSpec>& lanes,
                                      const SweepSpec& spec, const PrecisionSelectionConfig& cfg,
