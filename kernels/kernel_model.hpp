@@ -1,6 +1,8 @@
 // Modal data of both states in the kernel's value type and nondimensional units, shared by all lanes.
 #pragma once
 
+#include "kernels/lane_view.hpp"
+
 #include <vector>
 
 namespace vs {
@@ -18,6 +20,12 @@ template <class T> struct KernelModel {
   double force_scale = 0;   ///< 1 / omega1^2: modal force per unit Gamma * accel in tau units
   double k = 0;             ///< contact stiffness (N/m)
   double impulse_scale = 0; ///< k / (k_b L): I* = -impulse_scale * Int g dtau
+
+  /// Raw-pointer view for the shared per-lane code.
+  ModalView<T> view() const {
+    return {n, {w[0].data(), w[1].data()}, {psi[0].data(), psi[1].data()}, t01.data(), {psi_norm2[0], psi_norm2[1]},
+            impulse_scale};
+  }
 };
 
 /// Converts the modal model to the kernel's units and value type.

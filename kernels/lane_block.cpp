@@ -1,5 +1,7 @@
 #include "kernels/lane_block.hpp"
 
+#include "kernels/lane_state.hpp"
+
 #include "model/params.hpp"
 
 #include <cmath>
@@ -10,18 +12,8 @@
 namespace vs::kernel {
 
 template <class T>
-T curvature_bound(const KernelModel<T>& km, int s, const T* x, const T* v, int stride, T xi, T omega, T gs, T gc) {
-  T m = 0;
-  for (int i = 0; i < km.n; ++i) {
-    const T w = km.w[s][i], xv = x[i * stride], vv = v[i * stride];
-    m += std::abs(km.psi[s][i]) * w * (1 + 2 * xi) * std::sqrt(vv * vv + w * w * xv * xv);
-  }
-  return m + omega * omega * std::sqrt(gs * gs + gc * gc);
-}
-
-template <class T>
 void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const LaneStart* starts, int valid,
-                        int width, const KernelConfig& cfg) {
+                        int width, const KernelConfig& cfg, bool with_impacts) {
   W = width;
   n = km.n;
   const size_t nm = static_cast<size_t>(n) * W;
@@ -48,7 +40,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   safety = cfg.safety;
   resolution = cfg.graze_resolution;
   root_tolerance = cfg.root_tolerance;
-  impacts.assign(static_cast<size_t>(capacity) * W, ImpactRecord{});
+  impacts.assign(with_impacts ? static_cast<size_t>(capacity) * W : 0, ImpactRecord{});
   nt = cfg.tangents;
   for (auto* a : {&txa, &tva, &txb, &tvb}) a->assign(static_cast<size_t>(nt) * nm, T(0));
   tx_scratch.assign(static_cast<size_t>(nt) * n, T(0));
@@ -61,6 +53,8 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   strobe_ring.assign(static_cast<size_t>(W) * strobe * 2 * n, 0.0);
   strobe_ring_state.assign(static_cast<size_t>(W) * strobe, 0);
 
+  const LaneView<T> bv = view();
+  const ModalView<T> mv = km.view();
   // Lane constants in double (long double for the long double reference), then rounded to T.
   using R = std::conditional_t<(sizeof(T) > sizeof(double)), long double, double>;
   for (int l = 0; l < W; ++l) {
@@ -129,84 +123,46 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
         }
       }
     period_in[l] = -1; // a contact open at the start began before any recorded period
-    enter_state(km, l, s0, xa.data() + l, va.data() + l, W);
+    enter_state(mv, bv, l, s0, xa.data() + l, va.data() + l, W);
     fprev[l] = sigma_cur[l] * (g0_cur[l] + gc_cur[l]);
     for (int i = 0; i < n; ++i) fprev[l] += sigma_cur[l] * psi_cur[static_cast<size_t>(i) * W + l] * xa[i * W + l];
   }
 }
 
-template <class T>
-void LaneBlock<T>::enter_state(const KernelModel<T>& km, int l, int s, const T* x, const T* v, int stride) {
-  state[l] = s;
-  for (int e = 0; e < 4; ++e)
-    for (int i = 0; i < n; ++i) phi_cur[(e * n + i) * W + l] = phi[s][(e * n + i) * W + l];
-  for (int i = 0; i < n; ++i) psi_cur[static_cast<size_t>(i) * W + l] = km.psi[s][i];
-  gs_cur[l] = gs[s][l];
-  gc_cur[l] = gc[s][l];
-  g0_cur[l] = g0[s][l];
-  sigma_cur[l] = s == 0 ? T(-1) : T(1);
-  refresh_bound(km, l, x, v, stride);
-}
-
-template <class T>
-void LaneBlock<T>::refresh_bound(const KernelModel<T>& km, int l, const T* x, const T* v, int stride) {
-  const int s = state[l];
-  curvature[l] = curvature_bound(km, s, x, v, stride, xi[s][l], omega[l], gs[s][l], gc[s][l]);
-  margin[l] = static_cast<T>(safety) * curvature[l] * h[l] * h[l] / 8;
-  T scale = std::sqrt(gs[s][l] * gs[s][l] + gc[s][l] * gc[s][l]) + std::abs(g0[s][l]);
-  for (int i = 0; i < n; ++i) {
-    const T xv = x[i * stride], vv = v[i * stride] / km.w[s][i];
-    scale += std::abs(km.psi[s][i]) * std::sqrt(xv * xv + vv * vv);
+template <class T> LaneView<T> LaneBlock<T>::view() {
+  LaneView<T> v;
+  v.W = W, v.n = n;
+  v.xa = xa.data(), v.va = va.data(), v.xb = xb.data(), v.vb = vb.data();
+  v.phi_cur = phi_cur.data(), v.psi_cur = psi_cur.data();
+  for (int s = 0; s < 2; ++s) {
+    v.phi[s] = phi[s].data(), v.P[s] = P[s].data(), v.Q[s] = Q[s].data(), v.eta_c[s] = eta_c[s].data();
+    v.F[s] = F[s].data(), v.zw[s] = zw[s].data(), v.wd[s] = wd[s].data(), v.zw_wd[s] = zw_wd[s].data();
+    v.inv_wd[s] = inv_wd[s].data(), v.w2_wd[s] = w2_wd[s].data(), v.two_zw[s] = two_zw[s].data();
+    v.w2[s] = w2[s].data(), v.gs[s] = gs[s].data(), v.gc[s] = gc[s].data(), v.g0[s] = g0[s].data();
+    v.xi[s] = xi[s].data();
   }
-  noise[l] = std::max(static_cast<T>(resolution), 32 * std::numeric_limits<T>::epsilon()) * scale;
-}
-
-template float curvature_bound(const KernelModel<float>&, int, const float*, const float*, int, float, float, float,
-                               float);
-template double curvature_bound(const KernelModel<double>&, int, const double*, const double*, int, double, double,
-                                double, double);
-template long double curvature_bound(const KernelModel<long double>&, int, const long double*, const long double*, int,
-                                     long double, long double, long double, long double);
-template <class T> void LaneBlock<T>::physical(int l, const T* x, const T* v, T sp, T cp, T* eta, T* eta_dot) const {
-  const int s = state[l];
-  for (int i = 0; i < n; ++i) {
-    const size_t at = static_cast<size_t>(i) * W + l;
-    eta[i] = x[i * W] + P[s][at] * sp + Q[s][at] * cp + eta_c[s][at];
-    eta_dot[i] = v[i * W] + omega[l] * (P[s][at] * cp - Q[s][at] * sp);
-  }
+  v.nt = nt;
+  v.txa = txa.data(), v.tva = tva.data(), v.txb = txb.data(), v.tvb = tvb.data();
+  v.tx_scratch = tx_scratch.data(), v.tv_scratch = tv_scratch.data();
+  v.gs_cur = gs_cur.data(), v.gc_cur = gc_cur.data(), v.g0_cur = g0_cur.data(), v.sigma_cur = sigma_cur.data();
+  v.margin = margin.data(), v.fprev = fprev.data(), v.curvature = curvature.data(), v.noise = noise.data();
+  v.approach = approach.data();
+  v.omega = omega.data(), v.h = h.data(), v.h_exact = h_exact.data();
+  v.state = state.data(), v.status = status.data(), v.count = count.data(), v.switches = switches.data();
+  v.tau_in = tau_in.data(), v.period_in = period_in.data();
+  v.sin_in = sin_in.data(), v.cos_in = cos_in.data(), v.q_in = q_in.data();
+  v.impacts = impacts.data(), v.capacity = capacity;
+  v.periods = periods, v.transient = transient, v.record = record, v.strobe = strobe;
+  v.lyap_blocks = lyap_blocks.data(), v.strobe_ring = strobe_ring.data(), v.strobe_ring_state = strobe_ring_state.data();
+  v.on_switch = on_switch, v.switch_ctx = switch_ctx;
+  v.safety = safety, v.resolution = resolution, v.root_tolerance = root_tolerance;
+  return v;
 }
 
 template <class T> void LaneBlock<T>::period_boundary(const KernelModel<T>& km, int m, bool flip) {
-  const T* x = flip ? xb.data() : xa.data();
-  const T* v = flip ? vb.data() : va.data();
-  T* tx = flip ? txb.data() : txa.data();
-  T* tv = flip ? tvb.data() : tva.data();
-  for (int l = 0; l < W; ++l) {
-    if (nt == 1 && m > 0) { // renormalize the Benettin vector in the norm sum w^2 dx^2 + dv^2
-      const int s = state[l];
-      double norm2 = 0;
-      for (int i = 0; i < n; ++i) {
-        const double w = km.w[s][i], a = tx[i * W + l], b = tv[i * W + l];
-        norm2 += w * w * a * a + b * b;
-      }
-      const double norm = std::sqrt(norm2);
-      if (m - 1 >= transient && norm > 0 && std::isfinite(norm)) {
-        const int blk = static_cast<int>(static_cast<int64_t>(m - 1 - transient) * kLyapunovBlocks / record);
-        lyap_blocks[static_cast<size_t>(blk) * W + l] += std::log(norm);
-      }
-      const T inv = norm > 0 && std::isfinite(norm) ? static_cast<T>(1 / norm) : T(1);
-      for (int i = 0; i < n; ++i) tx[i * W + l] *= inv, tv[i * W + l] *= inv;
-    }
-    if (strobe > 0 && m > periods - strobe) { // phase 0: sin = 0, cos = 1
-      const int k = m % strobe;
-      T eta[kMaxModes], etad[kMaxModes];
-      physical(l, x + l, v + l, T(0), T(1), eta, etad);
-      double* dst = strobe_ring.data() + (static_cast<size_t>(l) * strobe + k) * 2 * n;
-      for (int i = 0; i < n; ++i) dst[i] = eta[i], dst[n + i] = etad[i];
-      strobe_ring_state[static_cast<size_t>(l) * strobe + k] = state[l];
-    }
-    if (m < periods) refresh_bound(km, l, x + l, v + l, W);
-  }
+  const LaneView<T> v = view();
+  const ModalView<T> mv = km.view();
+  for (int l = 0; l < W; ++l) kernel::period_boundary(mv, v, l, m, flip);
 }
 
 template struct LaneBlock<double>;

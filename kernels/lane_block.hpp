@@ -3,6 +3,7 @@
 
 #include "kernels/kernel_api.hpp"
 #include "kernels/kernel_model.hpp"
+#include "kernels/lane_view.hpp"
 
 #include <xsimd/xsimd.hpp>
 
@@ -58,46 +59,28 @@ template <class T> struct LaneBlock {
   std::vector<double> lyap_blocks;             ///< [block][lane] sum of log growth
   std::vector<double> strobe_ring;             ///< [lane][k][2N], k = period boundary modulo strobe
   std::vector<int32_t> strobe_ring_state;      ///< [lane][k]
-  std::vector<SwitchRecord>* switch_log = nullptr; ///< if set, every switch of lane 0 is appended (traces)
+  SwitchHook on_switch = nullptr; ///< if set, called on every switch of lane 0 (traces)
+  void* switch_ctx = nullptr;
   double safety = 1;        ///< KernelConfig::safety
   double resolution = 0;    ///< KernelConfig::graze_resolution
   double root_tolerance = 0; ///< KernelConfig::root_tolerance
 
   /// Number of Lyapunov blocks of the record.
-  static constexpr int kLyapunovBlocks = 8;
+  static constexpr int kLyapunovBlocks = LaneView<T>::kLyapunovBlocks;
 
   /// Sets up W lanes from `lanes[0, valid)` (and their starts, if given); lanes beyond `valid` repeat the last.
+  /// Without `impacts`, the impact records are not allocated (the GPU keeps them on the device).
   void init(const KernelModel<T>& km, const LaneSpec* lanes, const LaneStart* starts, int valid, int width,
-            const KernelConfig& cfg);
+            const KernelConfig& cfg, bool impacts = true);
 
-  /// Work at the boundary before period m (m = periods: the end): Lyapunov renormalization of the period
-  /// that ended, stroboscopic sample, detector bound refresh.
+  /// Raw-pointer view of every array, what the shared per-lane code operates on (invalidated by init and swaps).
+  LaneView<T> view();
+
+  /// Work at the boundary before period m for every lane (kernels/lane_state.hpp).
   void period_boundary(const KernelModel<T>& km, int m, bool flip);
-
-  /// eta and eta' of lane l at the excitation phase (sin, cos) from its homogeneous state x, v (stride W).
-  void physical(int l, const T* x, const T* v, T sp, T cp, T* eta, T* eta_dot) const;
-
-  /// Makes state s the current state of lane l (copies its tables); x, v: the lane's mode 0, then every stride.
-  void enter_state(const KernelModel<T>& km, int l, int s, const T* x, const T* v, int stride);
-
-  /// Recomputes lane l's curvature bound and detector margin from its state x, v (mode 0, then every stride).
-  void refresh_bound(const KernelModel<T>& km, int l, const T* x, const T* v, int stride);
 
   const T* x_written(bool flip) const { return flip ? xa.data() : xb.data(); } ///< state after a step
   const T* v_written(bool flip) const { return flip ? va.data() : vb.data(); }
-  T* x_read(bool flip) { return flip ? xb.data() : xa.data(); }
-  T* tx_read(bool flip) { return flip ? txb.data() : txa.data(); }
-  T* tv_read(bool flip) { return flip ? tvb.data() : tva.data(); }
-  T* tx_write(bool flip) { return flip ? txa.data() : txb.data(); }
-  T* tv_write(bool flip) { return flip ? tva.data() : tvb.data(); }
-  T* v_read(bool flip) { return flip ? vb.data() : va.data(); }
-  T* x_write(bool flip) { return flip ? xa.data() : xb.data(); }
-  T* v_write(bool flip) { return flip ? va.data() : vb.data(); }
 };
-
-/// Rigorous bound on |g''| for all later times of a segment in state s: sum |psi| w (1 + 2 xi) sqrt(x'^2 + w^2 x^2)
-/// (the free damped oscillator's energy never grows) plus Omega^2 times the forcing amplitude of g.
-template <class T>
-T curvature_bound(const KernelModel<T>& km, int s, const T* x, const T* v, int stride, T xi, T omega, T gs, T gc);
 
 } // namespace vs::kernel

@@ -1,9 +1,11 @@
-// Per-lane event handling on scalars: rigorous crossing exclusion, root location, T-map switch and impulse.
+// The per-lane event handler as compiled for the CPU (one translation unit without FMA contraction, called by every
+// instruction set's block loop), and the excitation phase table.
 #pragma once
 
 #include "kernels/kernel_api.hpp"
 #include "kernels/kernel_model.hpp"
 #include "kernels/lane_block.hpp"
+#include "kernels/lane_view.hpp"
 
 #include <vector>
 
@@ -13,14 +15,12 @@ namespace vs::kernel {
 template <class T> struct PhaseTable {
   std::vector<T> sin, cos;
   explicit PhaseTable(int steps_per_period);
+  PhaseView<T> view() const { return {sin.data(), cos.data()}; } ///< raw-pointer view for the per-lane code
 };
 
-/// Re-does lane l's step k of period m exactly when the batch's cheap test could not rule out a crossing:
-/// finds every contact or release inside the step (none is missed: a curvature bound on g excludes crossings,
-/// bisection refines where it cannot), switches state through T01 / T10 and records completed impacts.
-/// Reads the step-start state from the block's read buffer and writes the step-end state to its write buffer.
+/// handle_lane_step (kernels/lane_event_code.hpp) for lane l of a CPU block.
 template <class T>
-void handle_step(const KernelModel<T>& km, LaneBlock<T>& b, int l, int m, int k, bool flip, const PhaseTable<T>& ph,
+void handle_step(const ModalView<T>& km, const LaneView<T>& b, const PhaseView<T>& ph, int l, int m, int k, bool flip,
                  const KernelConfig& cfg);
 
 } // namespace vs::kernel

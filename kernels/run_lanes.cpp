@@ -1,5 +1,6 @@
 // The one dispatch point: picks the instruction set, splits lanes into blocks and runs them with OpenMP.
 #include "kernels/arch_kernels.hpp"
+#include "kernels/collect_lane.hpp"
 #include "model/modal_model.hpp"
 #include "kernels/kernel_api.hpp"
 #include "model/params.hpp"
@@ -43,55 +44,6 @@ template <class T> BlockFn<T> block_function(Target t) {
   }
 }
 
-// Copies lane l of a finished block to lane `dst` of the results.
-template <class T>
-void collect_lane(kernel::LaneBlock<T>& b, int l, int dst, int N, const KernelConfig& cfg,
-                  std::vector<ImpactRecord>& impacts, LaneResults& out) {
-  const int W = b.W, nt = cfg.tangents, ns = cfg.strobe;
-  const auto* begin = b.impacts.data() + static_cast<size_t>(l) * b.capacity;
-  impacts.assign(begin, begin + b.count[l]);
-  out.status[dst] = b.status[l];
-  out.switches[dst] = b.switches[l];
-  out.final_state[dst] = b.state[l];
-  out.approach[dst] = static_cast<double>(b.approach[l]);
-  out.gap_scale[dst] = std::hypot(static_cast<double>(b.gs[0][l]), static_cast<double>(b.gc[0][l]));
-  T eta[kMaxModes], etad[kMaxModes];
-  b.physical(l, b.xa.data() + l, b.va.data() + l, T(0), T(1), eta, etad);
-  for (int i = 0; i < N; ++i) {
-    out.final_eta[static_cast<size_t>(dst) * N + i] = eta[i];
-    out.final_eta_dot[static_cast<size_t>(dst) * N + i] = etad[i];
-  }
-  if (nt == 1) {
-    constexpr int nb = kernel::LaneBlock<T>::kLyapunovBlocks;
-    const double T_star = 2 * std::numbers::pi / static_cast<double>(b.omega[l]);
-    double sum = 0, blocks[nb];
-    int used = 0;
-    for (int k = 0; k < nb; ++k) {
-      // Periods in block k: those m with floor(m * nb / record) == k.
-      const int lo = (k * cfg.record + nb - 1) / nb, hi = ((k + 1) * cfg.record + nb - 1) / nb;
-      sum += b.lyap_blocks[static_cast<size_t>(k) * W + l];
-      if (hi > lo) blocks[used++] = b.lyap_blocks[static_cast<size_t>(k) * W + l] / ((hi - lo) * T_star);
-    }
-    const double mean = sum / (cfg.record * T_star);
-    double var = 0;
-    for (int k = 0; k < used; ++k) var += (blocks[k] - mean) * (blocks[k] - mean);
-    out.lyapunov[dst] = mean;
-    out.lyapunov_err[dst] = used > 1 ? std::sqrt(var / (used - 1) / used) : 0;
-  }
-  for (int j = 0; j < (nt > 1 ? nt : 0); ++j)
-    for (int i = 0; i < N; ++i) {
-      const size_t src = (static_cast<size_t>(j) * N + i) * W + l, row = (static_cast<size_t>(dst) * nt + j) * 2 * N;
-      out.tangent[row + i] = b.txa[src];
-      out.tangent[row + N + i] = b.tva[src];
-    }
-  for (int k = 0; k < ns; ++k) { // oldest first: boundaries periods - ns + 1 .. periods
-    const int boundary = b.periods - ns + 1 + k, slot = ((boundary % ns) + ns) % ns;
-    const double* src = b.strobe_ring.data() + (static_cast<size_t>(l) * ns + slot) * 2 * N;
-    std::copy(src, src + 2 * N, out.strobe.begin() + (static_cast<size_t>(dst) * ns + k) * 2 * N);
-    out.strobe_state[static_cast<size_t>(dst) * ns + k] = b.strobe_ring_state[static_cast<size_t>(l) * ns + slot];
-  }
-}
-
 template <class T>
 void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, Target target,
                LaneResults& out, const std::vector<LaneStart>* starts) {
@@ -102,19 +54,8 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
                 : batch_width(target, std::is_same_v<T, float> ? Precision::Float : Precision::Double);
   const int full = n / W, blocks = full + (n % W);
   std::vector<std::vector<ImpactRecord>> per_lane(n);
-  const int N = model.modes, nt = cfg.tangents, ns = cfg.strobe;
-  out.status.assign(n, kLaneOk);
-  out.switches.assign(n, 0);
-  out.final_state.assign(n, 0);
-  out.approach.assign(n, 0);
-  out.gap_scale.assign(n, 0);
-  out.final_eta.assign(static_cast<size_t>(n) * N, 0);
-  out.final_eta_dot.assign(static_cast<size_t>(n) * N, 0);
-  out.lyapunov.assign(nt == 1 ? n : 0, 0);
-  out.lyapunov_err.assign(nt == 1 ? n : 0, 0);
-  out.tangent.assign(nt > 1 ? static_cast<size_t>(n) * nt * 2 * N : 0, 0);
-  out.strobe.assign(static_cast<size_t>(n) * ns * 2 * N, 0);
-  out.strobe_state.assign(static_cast<size_t>(n) * ns, 0);
+  const int N = model.modes;
+  kernel::size_results(out, n, N, cfg);
   const BlockFn<T> batch = block_function<T>(target), scalar = block_function<T>(Target::Scalar);
   // Full batches first, then the tail one lane at a time on the scalar path.
 #pragma omp parallel
@@ -126,7 +67,11 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
       const int first = tail ? full * W + (blk - full) : blk * W, width = tail ? 1 : W;
       b.init(km, lanes.data() + first, starts ? starts->data() + first : nullptr, width, width, cfg);
       (tail ? scalar : batch)(km, b, cfg, ph);
-      for (int l = 0; l < width; ++l) collect_lane(b, l, first + l, N, cfg, per_lane[first + l], out);
+      for (int l = 0; l < width; ++l) {
+        const auto* begin = b.impacts.data() + static_cast<size_t>(l) * b.capacity;
+        per_lane[first + l].assign(begin, begin + b.count[l]);
+        kernel::collect_lane(b, l, first + l, N, cfg, out);
+      }
     }
   }
   out.offsets.assign(n + 1, 0);

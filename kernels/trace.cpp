@@ -51,7 +51,10 @@ Trace run_trace(const ModalModel& model, const LaneSpec& lane, const KernelConfi
   kernel::LaneBlock<double> b;
   b.init(km, &lane, nullptr, 1, 1, cfg);
   std::vector<kernel::SwitchRecord> log;
-  b.switch_log = &log;
+  b.on_switch = [](void* ctx, double time_star, int to) {
+    static_cast<std::vector<kernel::SwitchRecord>*>(ctx)->push_back({time_star, to});
+  };
+  b.switch_ctx = &log;
   Trace tr;
   const double w = lane.omega_star * model.omega1;
   kernel::run_block<double, kernel::ScalarArch>(km, b, cfg, ph, Sampler{model, cfg, tr, lane.accel / (w * w) / model.L, lane.c});

@@ -1,0 +1,409 @@
+// Per-lane event handling shared by the CPU and the GPU: rigorous crossing exclusion, root location, T-map switch
+// and impulse, and the grazing approach.
+#pragma once
+
+#include "kernels/exp_sincos.hpp"
+#ifndef __CUDACC__
+#include "kernels/exp_sincos_host.hpp"
+#endif
+#include "kernels/lane_state.hpp"
+#include "kernels/lane_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vs::kernel {
+
+namespace detail {
+
+inline constexpr int kMaxEventsPerStep = 64;
+inline constexpr int kStackDepth = 64;
+
+/// A lane's homogeneous state at offset s from the step start, and the propagator (p11, p12, p21, p22 per mode)
+/// that carried it there from the origin it was evaluated from.
+template <class T> struct LaneState {
+  T x[kMaxModes], v[kMaxModes];
+  T phi[4][kMaxModes];
+  T s = 0;
+};
+
+/// f = sigma g and its derivatives at one offset.
+template <class T> struct Sample {
+  T s, f, d, dd; ///< offset, f, f', f''
+};
+
+/// Lane l of a view at the start of one step, as the scalar event code reads it.
+template <class T> struct EventLane {
+  const ModalView<T>& km;
+  const LaneView<T>& b;
+  int l, W, n;
+  T sk, ck; ///< excitation phase at the step start
+
+  VS_HD int st() const { return b.state[l]; }
+  VS_HD T sigma() const { return b.sigma_cur[l]; }
+
+  // sin and cos of the excitation phase at offset s.
+  VS_HD void phase(T s, T& sp, T& cp) const {
+    const T a = b.omega[l] * s, ca = std::cos(a), sa = std::sin(a);
+    sp = sk * ca + ck * sa;
+    cp = ck * ca - sk * sa;
+  }
+
+  // f and f' at the origin's own time (no propagation).
+  VS_HD Sample<T> at_origin(const LaneState<T>& o) const {
+    const int j = st();
+    T g = 0, gd = 0, gdd = 0;
+    for (int i = 0; i < n; ++i) {
+      const size_t at = static_cast<size_t>(i) * W + l;
+      const T psi = km.psi(j, i);
+      g += psi * o.x[i];
+      gd += psi * o.v[i];
+      gdd -= psi * (b.two_zw[j][at] * o.v[i] + b.w2[j][at] * o.x[i]);
+    }
+    return finish(o.s, g, gd, gdd);
+  }
+
+  // f and f' at offset s, propagating exactly from the origin; the state there goes to `out` if given.
+  VS_HD Sample<T> evaluate(const LaneState<T>& o, T s, LaneState<T>* out) const {
+    const int j = st();
+    const T dt = s - o.s;
+    alignas(16) T decay[kModeSlots], angle[kModeSlots], ex[kModeSlots], sn_[kModeSlots], cs_[kModeSlots];
+    for (int i = 0; i < n; ++i) {
+      const size_t at = static_cast<size_t>(i) * W + l;
+      decay[i] = -b.zw[j][at] * dt;
+      angle[i] = b.wd[j][at] * dt;
+    }
+    exp_sincos(decay, angle, n, ex, sn_, cs_);
+    T g = 0, gd = 0, gdd = 0;
+    for (int i = 0; i < n; ++i) {
+      const size_t at = static_cast<size_t>(i) * W + l;
+      const T e = ex[i], c = cs_[i], sn = sn_[i], psi = km.psi(j, i);
+      const T es = e * sn, ez = es * b.zw_wd[j][at];
+      const T p11 = e * c + ez, p12 = es * b.inv_wd[j][at], p21 = -es * b.w2_wd[j][at], p22 = e * c - ez;
+      const T x = p11 * o.x[i] + p12 * o.v[i];
+      const T v = p21 * o.x[i] + p22 * o.v[i];
+      g += psi * x;
+      gd += psi * v;
+      gdd -= psi * (b.two_zw[j][at] * v + b.w2[j][at] * x);
+      if (out) {
+        out->x[i] = x, out->v[i] = v;
+        out->phi[0][i] = p11, out->phi[1][i] = p12, out->phi[2][i] = p21, out->phi[3][i] = p22;
+      }
+    }
+    if (out) out->s = s;
+    return finish(s, g, gd, gdd);
+  }
+
+  VS_HD Sample<T> finish(T s, T g, T gd, T gdd) const {
+    T sp, cp;
+    phase(s, sp, cp);
+    const T gs = b.gs_cur[l], gc = b.gc_cur[l], om = b.omega[l], forcing = gs * sp + gc * cp;
+    g += forcing + b.g0_cur[l];
+    gd += om * (gs * cp - gc * sp);
+    gdd -= om * om * forcing;
+    return {s, sigma() * g, sigma() * gd, sigma() * gdd};
+  }
+};
+
+// No crossing of f = 0 inside [a, b] when both ends are <= 0 and |f''| <= M: the two Taylor bounds
+// f(a + t) <= f_a + d_a t + M t^2 / 2 and f(b - t) <= f_b - d_b t + M t^2 / 2 stay negative on overlapping ranges.
+// Only crossings that exceed the resolution `noise` count: the bounds are tested against that level.
+template <class T> VS_HD bool excluded(const Sample<T>& a, const Sample<T>& b, T M, T noise) {
+  auto reach = [M, noise](T f, T slope) { // largest t with f + slope t + M t^2/2 < noise, for f <= noise
+    f = std::min(f - noise, T(0));
+    const T disc = std::sqrt(slope * slope - 2 * M * f);
+    return slope <= 0 ? (disc - slope) / M : (-2 * f) / (slope + disc);
+  };
+  return reach(a.f, a.d) + reach(b.f, -b.d) > b.s - a.s;
+}
+
+// Root in (a, b) of the cubic Hermite interpolant of f (bisection on the cubic; no evaluation of f).
+template <class T> VS_HD T hermite_root(const Sample<T>& a, const Sample<T>& b) {
+  const T len = b.s - a.s;
+  auto cubic = [&](T u) { // u in [0, 1]
+    const T u2 = u * u, u3 = u2 * u;
+    return (2 * u3 - 3 * u2 + 1) * a.f + (u3 - 2 * u2 + u) * len * a.d + (-2 * u3 + 3 * u2) * b.f +
+           (u3 - u2) * len * b.d;
+  };
+  T lo = 0, hi = 1;
+  for (int it = 0; it < 30; ++it) {
+    const T mid = (lo + hi) / 2;
+    (cubic(mid) > 0 ? hi : lo) = mid;
+  }
+  return a.s + len * (lo + hi) / 2;
+}
+
+// Safeguarded Halley iteration for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b), started
+// from the root of the cubic Hermite interpolant. Returns an evaluated point within tol of the root; its state goes to `at`.
+template <class T>
+VS_HD T locate_root(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol, LaneState<T>& at) {
+  T t = hermite_root(lo, hi);
+  for (int it = 0; it < 100; ++it) {
+    if (!(t > lo.s && t < hi.s)) t = lo.s - lo.f * (hi.s - lo.s) / (hi.f - lo.f);
+    if (!(t > lo.s && t < hi.s)) t = lo.s + (hi.s - lo.s) / 2;
+    const Sample<T> p = lv.evaluate(o, t, &at);
+    if (p.f == 0) return t;
+    (p.f > 0 ? hi : lo) = p;
+    const T den = 2 * p.d * p.d - p.f * p.dd;
+    const T next = den > 0 ? t - 2 * p.f * p.d / den : (p.d > 0 ? t - p.f / p.d : t);
+    if (std::abs(next - t) <= tol || hi.s - lo.s <= tol || it == 99) return t;
+    t = next;
+  }
+  return t; // not reached
+}
+
+// Earliest offset in (a, b] where f crosses zero upward, proven absent or located to rounding level.
+// The state at the event goes to `at`.
+template <class T>
+VS_HD bool first_crossing(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T M, T& event,
+                          LaneState<T>& at) {
+  const T h = lv.b.h[lv.l];
+  const T min_width = h * 64 * std::numeric_limits<T>::epsilon();
+  const T tol = lv.b.root_tolerance > 0 ? h * static_cast<T>(lv.b.root_tolerance)
+                                        : h * 4 * std::numeric_limits<T>::epsilon();
+  const T noise = lv.b.noise[lv.l];
+  M = std::max(M, std::numeric_limits<T>::min());
+  Sample<T> stack[kStackDepth][2];
+  int sp = 0;
+  stack[sp][0] = a, stack[sp][1] = b, ++sp;
+  while (sp > 0) {
+    --sp;
+    const Sample<T> u = stack[sp][0], w = stack[sp][1];
+    const T len = w.s - u.s;
+    if (len <= 0) continue;
+    if (w.f > noise) {
+      const bool monotone = u.d > 0 && w.d > 0 && u.d + w.d > M * len;
+      if (monotone || len <= min_width || sp + 2 > kStackDepth) {
+        event = locate_root(lv, o, u, w, tol, at);
+        return true;
+      }
+    } else if (excluded(u, w, M, noise) || len <= min_width || sp + 2 > kStackDepth) {
+      continue; // no crossing, or a graze below the resolution of T
+    }
+    const Sample<T> mid = lv.evaluate(o, u.s + len / 2, nullptr);
+    stack[sp][0] = mid, stack[sp][1] = w, ++sp;
+    stack[sp][0] = u, stack[sp][1] = mid, ++sp;
+  }
+  return false;
+}
+
+// Carries the lane's scratch tangents with the propagator stored in `at`.
+template <class T> VS_HD void propagate_tangents(const LaneView<T>& b, const LaneState<T>& at) {
+  const int n = b.n;
+  for (int j = 0; j < b.nt; ++j)
+    for (int i = 0; i < n; ++i) {
+      T& dx = b.tx_scratch[static_cast<size_t>(j) * n + i];
+      T& dv = b.tv_scratch[static_cast<size_t>(j) * n + i];
+      const T a = dx, c = dv;
+      dx = at.phi[0][i] * a + at.phi[1][i] * c;
+      dv = at.phi[2][i] * a + at.phi[3][i] * c;
+    }
+}
+
+// q = sum psi (x' + 2 xi w x) / w^2 in S1, so that Int psi.x dtau over a contact is -(q_out - q_in).
+template <class T> VS_HD T contact_q(const EventLane<T>& lv, const LaneState<T>& s) {
+  const T z = lv.b.xi[1][lv.l];
+  T q = 0;
+  for (int i = 0; i < lv.n; ++i) {
+    const T w = lv.km.w(1, i);
+    q += lv.km.psi(1, i) * (s.v[i] + 2 * z * w * s.x[i]) / (w * w);
+  }
+  return q;
+}
+
+// Switches lane l at the origin's time through T01 or T10, keeping g = 0 and g' continuous; records the impact.
+// (GCC, inlining it into some callers, loses track of the mode loops filling eta, etad and acc_old.)
+#if defined(__GNUC__) && !defined(__CUDACC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+template <class T>
+VS_HD void switch_state(const EventLane<T>& lv, LaneState<T>& o, int m, int k, const KernelConfig& cfg) {
+  const LaneView<T>& b = lv.b;
+  const ModalView<T>& km = lv.km;
+  const int l = lv.l, W = lv.W, n = lv.n, from = b.state[l], to = 1 - from;
+  const T om = b.omega[l];
+  T sp, cp;
+  lv.phase(o.s, sp, cp);
+  const double tau = (static_cast<double>(m) * cfg.steps_per_period + k) * b.h_exact[l] + static_cast<double>(o.s);
+  if (from == 1) { // release: close the open contact
+    const T q_out = contact_q(lv, o);
+    const double dur = tau - b.tau_in[l];
+    const double integral = -static_cast<double>(q_out - b.q_in[l]) +
+                            static_cast<double>(b.gs[1][l] * (b.cos_in[l] - cp) / om) +
+                            static_cast<double>(b.gc[1][l] * (sp - b.sin_in[l]) / om) +
+                            static_cast<double>(b.g0[1][l]) * dur;
+    if (b.period_in[l] >= cfg.transient) {
+      if (b.count[l] < b.capacity)
+        b.impacts[static_cast<size_t>(l) * b.capacity + b.count[l]++] = {b.tau_in[l], -km.impulse_scale * integral, dur};
+      else
+        b.status[l] = kLaneImpactOverflow;
+    }
+  }
+  T eta[kMaxModes], etad[kMaxModes], gd_old = 0;
+  for (int i = 0; i < n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W + l;
+    eta[i] = o.x[i] + b.P[from][at] * sp + b.Q[from][at] * cp + b.eta_c[from][at];
+    etad[i] = o.v[i] + om * (b.P[from][at] * cp - b.Q[from][at] * sp);
+    gd_old += km.psi(from, i) * etad[i];
+  }
+  // Linear part of the switch map R: d eta+ = P T d eta-, d eta'+ = P T d eta'- + psi_to (psi_from . d eta'-) / |psi_to|^2,
+  // with P the projection that removes psi_to; the map itself adds the affine parts that set g = 0, g' = g'-.
+  const T inv = km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0);
+  auto map = [&](const T* a, const T* ad, T* out, T* outd) {
+    T r = 0, rv = 0, gd = 0;
+    for (int p = 0; p < n; ++p) {
+      T e = 0, ed = 0;
+      for (int q = 0; q < n; ++q) {
+        const T t = from == 0 ? km.t01(p, q) : km.t01(q, p);
+        e += t * a[q];
+        ed += t * ad[q];
+      }
+      out[p] = e, outd[p] = ed;
+      r += km.psi(to, p) * e;
+      rv += km.psi(to, p) * ed;
+      gd += km.psi(from, p) * ad[p];
+    }
+    for (int i = 0; i < n; ++i) out[i] -= r * inv * km.psi(to, i), outd[i] -= (rv - gd) * inv * km.psi(to, i);
+  };
+  // Vector field (eta', eta'') of a state at this instant.
+  auto field = [&](int s, const T* e, const T* ed, T* acc) {
+    for (int i = 0; i < n; ++i) {
+      const size_t at = static_cast<size_t>(i) * W + l;
+      const T w = km.w(s, i);
+      acc[i] = -2 * b.xi[s][l] * w * ed[i] - w * w * (e[i] - b.eta_c[s][at]) + b.F[s][at] * sp;
+    }
+  };
+  T eta_new[kMaxModes], etad_new[kMaxModes];
+  map(eta, etad, eta_new, etad_new);
+  const T c = b.g0[0][l]; // g0 of S0 is the clearance
+  for (int i = 0; i < n; ++i) eta_new[i] -= c * inv * km.psi(to, i);
+  if (b.nt > 0) { // saltation: d z+ = R d z- + (R F- - F+) dt, dt = -(psi_from . d eta-) / g'-
+    T acc_old[kMaxModes], rf[kMaxModes], rfd[kMaxModes], acc_new[kMaxModes], mx[kMaxModes], mv[kMaxModes];
+    field(from, eta, etad, acc_old);
+    map(etad, acc_old, rf, rfd);
+    field(to, eta_new, etad_new, acc_new);
+    for (int j = 0; j < b.nt; ++j) {
+      T* dx = b.tx_scratch + static_cast<size_t>(j) * n;
+      T* dv = b.tv_scratch + static_cast<size_t>(j) * n;
+      T gn = 0;
+      for (int i = 0; i < n; ++i) gn += km.psi(from, i) * dx[i];
+      const T dt = gd_old != 0 ? -gn / gd_old : T(0);
+      map(dx, dv, mx, mv);
+      for (int i = 0; i < n; ++i) {
+        dx[i] = mx[i] + (rf[i] - etad_new[i]) * dt;
+        dv[i] = mv[i] + (rfd[i] - acc_new[i]) * dt;
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W + l;
+    o.x[i] = eta_new[i] - (b.P[to][at] * sp + b.Q[to][at] * cp + b.eta_c[to][at]);
+    o.v[i] = etad_new[i] - om * (b.P[to][at] * cp - b.Q[to][at] * sp);
+  }
+  enter_state(km, b, l, to, o.x, o.v, 1);
+  ++b.switches[l];
+#ifndef __CUDA_ARCH__
+  if (b.on_switch) b.on_switch(b.switch_ctx, tau, to);
+#endif
+  if (to == 1) { // contact begins
+    b.tau_in[l] = tau;
+    b.period_in[l] = m;
+    b.sin_in[l] = sp;
+    b.cos_in[l] = cp;
+    b.q_in[l] = contact_q(lv, o);
+  }
+}
+#if defined(__GNUC__) && !defined(__CUDACC__)
+#pragma GCC diagnostic pop
+#endif
+
+// Largest f at an interior turning point in [a, b] (f' > 0 at a, < 0 at b), by Illinois regula falsi on f'.
+template <class T> VS_HD T turning_max(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b) {
+  Sample<T> best = a.f > b.f ? a : b;
+  for (int it = 0; it < 12; ++it) {
+    T t = a.s + (b.s - a.s) * a.d / (a.d - b.d);
+    if (!(t > a.s && t < b.s)) t = a.s + (b.s - a.s) / 2;
+    const Sample<T> p = lv.evaluate(o, t, nullptr);
+    if (p.f > best.f) best = p;
+    if (p.d > 0) {
+      a = p;
+      b.d /= 2;
+    } else {
+      b = p;
+      a.d /= 2;
+    }
+    if (b.s - a.s <= lv.b.h[lv.l] * T(1e-6)) break;
+  }
+  return best.f;
+}
+
+} // namespace detail
+
+/// Re-does lane l's step k of period m exactly when the cheap test could not rule out a crossing: finds every
+/// contact or release inside the step (none is missed: a curvature bound on g excludes crossings, bisection refines
+/// where it cannot), switches state through T01 / T10 and records completed impacts. Reads the step-start state from
+/// the view's read buffer and writes the step-end state to its write buffer.
+template <class T>
+VS_HD void handle_lane_step(const ModalView<T>& km, const LaneView<T>& b, const PhaseView<T>& ph, int l, int m, int k,
+                            bool flip, const KernelConfig& cfg) {
+  using namespace detail;
+  if (b.status[l] != kLaneOk) return;
+  const int W = b.W, n = km.n;
+  const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k)};
+  const T* xr = b.x_read(flip) + l;
+  const T* vr = b.v_read(flip) + l;
+  T* xw = b.x_write(flip) + l;
+  T* vw = b.v_write(flip) + l;
+  const T h = b.h[l];
+  LaneState<T> o, end;
+  for (int i = 0; i < n; ++i) {
+    o.x[i] = xr[i * W], o.v[i] = vr[i * W];
+    end.x[i] = xw[i * W], end.v[i] = vw[i * W];
+  }
+  const size_t nw = static_cast<size_t>(n) * W;
+  const T* txr = b.tx_read(flip) + l;
+  const T* tvr = b.tv_read(flip) + l;
+  for (int j = 0; j < b.nt; ++j)
+    for (int i = 0; i < n; ++i) {
+      b.tx_scratch[static_cast<size_t>(j) * n + i] = txr[j * nw + i * W];
+      b.tv_scratch[static_cast<size_t>(j) * n + i] = tvr[j * nw + i * W];
+    }
+  end.s = h;
+  Sample<T> f0 = lv.at_origin(o), f1 = lv.at_origin(end);
+  bool moved = false;
+  for (int events = 0;; ++events) {
+    T te;
+    LaneState<T> at;
+    if (!first_crossing(lv, o, f0, f1, b.curvature[l], te, at)) break;
+    if (events == kMaxEventsPerStep) {
+      b.status[l] = kLaneEventStorm;
+      return;
+    }
+    for (int i = 0; i < n; ++i) o.x[i] = at.x[i], o.v[i] = at.v[i];
+    o.s = at.s;
+    propagate_tangents(b, at);
+    switch_state(lv, o, m, k, cfg);
+    f0 = lv.at_origin(o);
+    f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
+    f1 = lv.evaluate(o, h, &end);
+    moved = true;
+  }
+  if (!std::isfinite(f1.f)) b.status[l] = kLaneNonFinite;
+  if (m >= cfg.transient && f0.d > 0 && f1.d < 0) // a turning point toward a switch that did not happen
+    b.approach[l] = std::min(b.approach[l], -turning_max(lv, o, f0, f1));
+  if (!moved) return;
+  for (int i = 0; i < n; ++i) xw[i * W] = end.x[i], vw[i * W] = end.v[i];
+  propagate_tangents(b, end);
+  T* txw = b.tx_write(flip) + l;
+  T* tvw = b.tv_write(flip) + l;
+  for (int j = 0; j < b.nt; ++j)
+    for (int i = 0; i < n; ++i) {
+      txw[j * nw + i * W] = b.tx_scratch[static_cast<size_t>(j) * n + i];
+      tvw[j * nw + i * W] = b.tv_scratch[static_cast<size_t>(j) * n + i];
+    }
+  b.fprev[l] = f1.f;
+}
+
+} // namespace vs::kernel
