@@ -59,6 +59,9 @@ enum class Precision { Double, Float, LongDouble };
 /// Instruction set a kernel is compiled for; Scalar is the reference (one lane at a time).
 enum class Target { Scalar, SSE2, AVX2, AVX512, Best };
 
+/// Where the lanes run: the CPU kernels (OpenMP, SIMD) or the GPU (kernels/cuda_backend.hpp).
+enum class Backend { Cpu, Cuda };
+
 /// Per-lane results of one call in CSR layout: lane l's impacts are impacts[offsets[l], offsets[l + 1]).
 struct LaneResults {
   std::vector<int64_t> offsets;

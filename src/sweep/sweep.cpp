@@ -1,5 +1,7 @@
 #include "sweep/sweep.hpp"
 
+#include "kernels/cuda_backend.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -31,8 +33,18 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-// Lanes per kernel call: small enough for prompt progress and interruption, large enough for both threads.
-constexpr int64_t kChunkLanes = 512;
+// Lanes per kernel call: small enough for prompt progress and interruption, large enough for both threads (CPU)
+// or to fill the GPU.
+constexpr int64_t kChunkLanes = 512, kGpuChunkLanes = int64_t{1} << 20;
+
+// One kernel call on the spec's backend.
+void run_kernel(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec, LaneResults& out,
+                const std::vector<LaneStart>* starts) {
+  if (spec.backend == Backend::Cuda)
+    run_lanes_cuda(model, lanes, spec.kernel, spec.precision, out, starts);
+  else
+    run_lanes(model, lanes, spec.kernel, spec.precision, spec.target, out, starts);
+}
 
 // Pads the results of an interrupted run with lanes marked not run.
 void finish(SweepResult& r, int64_t n, int N, const KernelConfig& cfg) {
@@ -116,13 +128,14 @@ SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lane
   const auto n = static_cast<int64_t>(lanes.size());
   SweepResult r;
   r.lanes.offsets.assign(1, 0);
-  for (int64_t first = 0; first < n && !stop.load(); first += kChunkLanes) {
-    const int64_t last = std::min(n, first + kChunkLanes);
-    const std::vector<LaneSpec> chunk(lanes.begin() + first, lanes.begin() + last);
+  const int64_t chunk = spec.backend == Backend::Cuda ? kGpuChunkLanes : kChunkLanes;
+  for (int64_t first = 0; first < n && !stop.load(); first += chunk) {
+    const int64_t last = std::min(n, first + chunk);
+    const std::vector<LaneSpec> chunk_lanes(lanes.begin() + first, lanes.begin() + last);
     std::vector<LaneStart> chunk_starts;
     if (starts) chunk_starts.assign(starts->begin() + first, starts->begin() + last);
     LaneResults part;
-    run_lanes(model, chunk, spec.kernel, spec.precision, spec.target, part, starts ? &chunk_starts : nullptr);
+    run_kernel(model, chunk_lanes, spec, part, starts ? &chunk_starts : nullptr);
     append_results(r.lanes, part);
     r.lanes_done = last;
     if (progress) progress(last, n, elapsed());
@@ -155,7 +168,7 @@ SweepResult run_continuation(const ModalModel& model, const std::vector<LaneSpec
     std::vector<LaneSpec> step_lanes;
     for (int c = 0; c < chains; ++c) step_lanes.push_back(lanes[c * steps + i]);
     LaneResults& r = per_step[i];
-    run_lanes(model, step_lanes, spec.kernel, spec.precision, spec.target, r, carry.empty() ? nullptr : &carry);
+    run_kernel(model, step_lanes, spec, r, carry.empty() ? nullptr : &carry);
     carry.assign(chains, LaneStart{});
     for (int c = 0; c < chains; ++c) {
       carry[c].state = r.final_state[c];

@@ -18,6 +18,7 @@ struct SweepSpec {
   KernelConfig kernel;
   Precision precision = Precision::Double;
   Target target = Target::Best;
+  Backend backend = Backend::Cpu;
   int threads = 0; ///< 0: OpenMP default
 };
 
