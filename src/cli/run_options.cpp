@@ -2,6 +2,7 @@
 
 #include "cli/param_options.hpp"
 #include "io/modal_h5.hpp"
+#include "kernels/cuda_backend.hpp"
 #include "model/modes.hpp"
 
 #include <cmath>
@@ -60,6 +61,14 @@ SweepSpec RunOptions::spec() const {
 ModalSource RunOptions::modal(const Params& p) const {
   if (modal_file.empty()) return {solve_modes(p).modal(), "exact"};
   return {read_modal_h5(modal_file), modal_file};
+}
+
+Backend parse_backend(const std::string& name) {
+  if (name == "cpu") return Backend::Cpu;
+  if (name != "cuda") throw UsageError("--backend = " + name + ": must be cpu or cuda");
+  const std::string why = cuda_unavailable();
+  if (!why.empty()) throw UsageError("--backend cuda: " + why);
+  return Backend::Cuda;
 }
 
 void check_omega(double omega_star, const char* option) {

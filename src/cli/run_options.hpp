@@ -27,6 +27,9 @@ struct RunOptions {
   ModalSource modal(const Params& p) const;      ///< exact modes of p, or the --modal file
 };
 
+/// --backend cpu|cuda; UsageError for another name, a build without CUDA, or no usable CUDA device.
+Backend parse_backend(const std::string& name);
+
 /// Rejects a non-finite or non-positive excitation frequency (UsageError naming the option).
 void check_omega(double omega_star, const char* option);
 

@@ -5,6 +5,7 @@
 #include "cli/terminal.hpp"
 #include "io/h5file.hpp"
 #include "io/sweep_h5.hpp"
+#include "kernels/cuda_backend.hpp"
 #include "model/param_input.hpp"
 #include "model/params.hpp"
 #include "sweep/analysis.hpp"
@@ -28,6 +29,7 @@ struct SweepOptions {
   uint64_t seed = 1;
   double spread = 3;
   std::string continuation, chain;
+  std::string backend = "cpu";
 };
 
 /// Lane-level parameter that --chain varies, and its values.
@@ -104,6 +106,7 @@ Command add_sweep_command(CLI::App& app) {
   sub->add_option("--omega-list", opt->omega_list, "frequencies a,b,c in omega*");
   sub->add_option("--out", opt->out, "output HDF5 file (docs/sweep-schema.md)")->required();
   sub->add_flag("--quiet", opt->quiet, "no progress bar");
+  sub->add_option("--backend", opt->backend, "cpu (default) or cuda: one lane per GPU thread (docs/gpu.md)");
   sub->add_flag("--analyze", opt->analyze, "classify every lane (period, Lyapunov, Floquet) and print the bands");
   sub->add_option("--pmax", opt->analysis.pmax, "longest period searched by --analyze (default 64)");
   sub->add_option("--period-tol", opt->analysis.period_tol, "relative repeat tolerance of --analyze (default 1e-6)");
@@ -117,6 +120,10 @@ Command add_sweep_command(CLI::App& app) {
             const Params p = opt->params.load();
             SweepSpec spec = opt->run.spec();
             spec.omega_star = frequencies(*opt);
+            spec.backend = parse_backend(opt->backend);
+            if (spec.backend == Backend::Cuda && opt->analyze)
+              throw UsageError("--backend cuda: --analyze needs tangent vectors and stroboscopic states, which the "
+                               "GPU path does not compute; use --backend cpu");
             if (opt->analysis.pmax < 1 || opt->analysis.pmax > 1024)
               throw UsageError("--pmax = " + std::to_string(opt->analysis.pmax) + ": must be in [1, 1024]");
             if (!(opt->analysis.period_tol > 0 && opt->analysis.period_tol < 1))
@@ -162,6 +169,7 @@ Command add_sweep_command(CLI::App& app) {
             SweepMeta meta;
             meta.params_toml = to_toml(p);
             meta.modal_source = src.source;
+            if (spec.backend == Backend::Cuda) meta.device = cuda_device_name();
             meta.layout = {C, K, n, chain.key, chain.values, chain_index, start_index, freq_index, opt->continuation};
             std::vector<LaneAnalysis> classes;
             std::vector<Band> bands;
@@ -206,7 +214,7 @@ Command add_sweep_command(CLI::App& app) {
             if (!opt->quiet)
               std::fprintf(stderr, "%lld lanes, %lld impacts, %.2f s (%s, %s)%s\n",
                            static_cast<long long>(r.lanes_done), static_cast<long long>(r.lanes.impacts.size()),
-                           r.seconds, target_name(spec.target).c_str(),
+                           r.seconds, spec.backend == Backend::Cuda ? "cuda" : target_name(spec.target).c_str(),
                            spec.precision == Precision::Double ? "double" : "float",
                            failed ? ", some lanes failed: see /lane_status" : "");
             if (!r.complete) {

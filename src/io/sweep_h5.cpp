@@ -94,6 +94,8 @@ void write_sweep_h5(const std::string& path, const ModalModel& model, const Swee
   w.set_int_attr("/", "modes", model.modes);
   w.set_string_attr("/", "precision", spec.precision == Precision::Double ? "double" : "float");
   w.set_string_attr("/", "target", target_name(spec.target));
+  w.set_string_attr("/", "backend", spec.backend == Backend::Cuda ? "cuda" : "cpu");
+  if (!meta.device.empty()) w.set_string_attr("/", "device", meta.device);
   w.set_int_attr("/", "transient", spec.kernel.transient);
   w.set_int_attr("/", "record", spec.kernel.record);
   w.set_int_attr("/", "steps_per_period", spec.kernel.steps_per_period);

@@ -25,6 +25,7 @@ struct SweepMeta {
   const MultiStart* multistart = nullptr;
   std::string params_toml;
   std::string modal_source;                         ///< "exact" or the modal file it was read from
+  std::string device;                               ///< the GPU's name (--backend cuda)
   const std::vector<LaneAnalysis>* analysis = nullptr; ///< per-lane classification, if --analyze
   const std::vector<Band>* bands = nullptr;
   AnalysisConfig analysis_config;
