@@ -63,3 +63,5 @@ if(BENCH_SOURCES)
   set_source_files_properties(bench/peak_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
   target_link_libraries(vibrosweep_bench PRIVATE vibrosweep_core benchmark::benchmark Boost::headers)
 endif()
+
+include(cmake/cuda_targets.cmake)
