@@ -16,6 +16,7 @@ namespace {
 
 constexpr int64_t kMaxChunkLanes = int64_t{1} << 20; ///< bounds the host tables (a few GB at N = 8)
 
+// All lanes in chunks at value type T; fills `out` like run_lanes.
 template <class T>
 void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, LaneResults& out,
                const std::vector<LaneStart>* starts, GpuRunStats& stats) {

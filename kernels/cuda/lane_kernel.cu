@@ -14,6 +14,7 @@ namespace {
 
 constexpr int kThreads = 128; ///< threads per block
 
+// Throws std::runtime_error naming the CUDA call and its error string.
 void check(cudaError_t e, const char* what) {
   if (e != cudaSuccess) throw std::runtime_error(std::string("CUDA ") + what + ": " + cudaGetErrorString(e));
 }
@@ -46,10 +47,12 @@ private:
   std::vector<void*> ptrs_;
 };
 
+// Copies dev[0, count) to the host.
 template <class U> void get(U* host, const U* dev, size_t count) {
   check(cudaMemcpy(host, dev, count * sizeof(U), cudaMemcpyDeviceToHost), "cudaMemcpy to host");
 }
 
+// One thread per lane: the lane's whole trajectory (transient and record).
 template <class T>
 __global__ void __launch_bounds__(kThreads)
     lane_kernel(LaneView<T> b, ModalView<T> km, PhaseView<T> ph, KernelConfig cfg) {
