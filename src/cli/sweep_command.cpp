@@ -6,6 +6,7 @@
 #include "cli/terminal.hpp"
 #include "io/h5file.hpp"
 #include "io/sweep_h5.hpp"
+#include "kernels/cuda_backend.hpp"
 #include "model/param_input.hpp"
 #include "model/params.hpp"
 #include "sweep/analysis.hpp"
@@ -30,6 +31,7 @@ struct SweepOptions {
   double spread = 3;
   std::string continuation, chain;
   AutoOptions autos;
+  std::string backend = "cpu";
 };
 
 /// Lane-level parameter that --chain varies, and its values.
@@ -108,6 +110,7 @@ Command add_sweep_command(CLI::App& app) {
   sub->add_option("--omega-list", opt->omega_list, "frequencies a,b,c in omega*");
   sub->add_option("--out", opt->out, "output HDF5 file (docs/sweep-schema.md)")->required();
   sub->add_flag("--quiet", opt->quiet, "no progress bar");
+  sub->add_option("--backend", opt->backend, "cpu (default) or cuda: one lane per GPU thread (docs/gpu.md)");
   sub->add_flag("--analyze", opt->analyze, "classify every lane (period, Lyapunov, Floquet) and print the bands");
   sub->add_option("--pmax", opt->analysis.pmax, "longest period searched by --analyze (default 64)");
   sub->add_option("--period-tol", opt->analysis.period_tol, "relative repeat tolerance of --analyze (default 1e-6)");
@@ -123,6 +126,12 @@ Command add_sweep_command(CLI::App& app) {
             const bool auto_precision = opt->run.precision == "auto";
             opt->autos.check(opt->params.auto_modes(), auto_precision);
             spec.omega_star = frequencies(*opt);
+            spec.backend = parse_backend(opt->backend);
+            if (spec.backend == Backend::Cuda && opt->analyze)
+              throw UsageError("--backend cuda: --analyze needs tangent vectors and stroboscopic states, which the "
+                               "GPU path does not compute; use --backend cpu");
+            if (spec.backend == Backend::Cuda && auto_precision)
+              throw UsageError("--backend cuda: --precision auto chooses per CPU SIMD block; give double or float");
             if (opt->analysis.pmax < 1 || opt->analysis.pmax > 1024)
               throw UsageError("--pmax = " + std::to_string(opt->analysis.pmax) + ": must be in [1, 1024]");
             if (!(opt->analysis.period_tol > 0 && opt->analysis.period_tol < 1))
@@ -179,6 +188,7 @@ Command add_sweep_command(CLI::App& app) {
             SweepMeta meta;
             meta.params_toml = to_toml(p);
             meta.modal_source = src.source;
+            if (spec.backend == Backend::Cuda) meta.device = cuda_device_name();
             meta.layout = {C, K, n, chain.key, chain.values, chain_index, start_index, freq_index, opt->continuation};
             if (opt->params.auto_modes()) meta.modes_auto = &modes_auto;
             if (auto_precision) meta.precision_auto = &precision_auto;
@@ -226,7 +236,7 @@ Command add_sweep_command(CLI::App& app) {
             if (!opt->quiet)
               std::fprintf(stderr, "%lld lanes, %lld impacts, %.2f s (%s, %s)%s\n",
                            static_cast<long long>(r.lanes_done), static_cast<long long>(r.lanes.impacts.size()),
-                           r.seconds, target_name(spec.target).c_str(),
+                           r.seconds, spec.backend == Backend::Cuda ? "cuda" : target_name(spec.target).c_str(),
                            auto_precision ? "auto" : spec.precision == Precision::Double ? "double" : "float",
                            failed ? ", some lanes failed: see /lane_status" : "");
             if (!r.complete) {
