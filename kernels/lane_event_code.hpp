@@ -19,6 +19,7 @@ namespace detail {
 
 inline constexpr int kMaxEventsPerStep = 64;
 inline constexpr int kStackDepth = 64;
+inline constexpr int kMaxBisections = 4096; ///< exact evaluations one step's crossing search may spend
 
 /// A lane's homogeneous state at offset s from the step start, and the propagator (p11, p12, p21, p22 per mode)
 /// that carried it there from the origin it was evaluated from.
@@ -38,13 +39,19 @@ template <class T> struct EventLane {
   const ModalView<T>& km;
   const LaneView<T>& b;
   int l, W, n;
-  T sk, ck; ///< excitation phase at the step start
+  T sk, ck;   ///< excitation phase at the step start
+  T sk1, ck1; ///< excitation phase at the step end
 
   VS_HD int st() const { return b.state[l]; }
   VS_HD T sigma() const { return b.sigma_cur[l]; }
 
   // sin and cos of the excitation phase at offset s.
   VS_HD void phase(T s, T& sp, T& cp) const {
+    if (s == 0 || s == b.h[l]) { // the step's ends: the phase table
+      sp = s == 0 ? sk : sk1;
+      cp = s == 0 ? ck : ck1;
+      return;
+    }
     const T a = b.omega[l] * s, ca = std::cos(a), sa = std::sin(a);
     sp = sk * ca + ck * sa;
     cp = ck * ca - sk * sa;
@@ -61,7 +68,9 @@ template <class T> struct EventLane {
       gd += psi * o.v[i];
       gdd -= psi * (b.two_zw[j][at] * o.v[i] + b.w2[j][at] * o.x[i]);
     }
-    return finish(o.s, g, gd, gdd);
+    T sp, cp;
+    phase(o.s, sp, cp);
+    return finish(o.s, g, gd, gdd, sp, cp);
   }
 
   // f and f' at offset s, propagating exactly from the origin; the state there goes to `out` if given.
@@ -74,7 +83,9 @@ template <class T> struct EventLane {
       decay[i] = -b.zw[j][at] * dt;
       angle[i] = b.wd[j][at] * dt;
     }
-    exp_sincos(decay, angle, n, ex, sn_, cs_);
+    decay[n] = 0; // slot n: the excitation phase advance
+    angle[n] = b.omega[l] * s;
+    exp_sincos(decay, angle, n + 1, ex, sn_, cs_);
     T g = 0, gd = 0, gdd = 0;
     for (int i = 0; i < n; ++i) {
       const size_t at = static_cast<size_t>(i) * W + l;
@@ -92,12 +103,11 @@ template <class T> struct EventLane {
       }
     }
     if (out) out->s = s;
-    return finish(s, g, gd, gdd);
+    return finish(s, g, gd, gdd, sk * cs_[n] + ck * sn_[n], ck * cs_[n] - sk * sn_[n]);
   }
 
-  VS_HD Sample<T> finish(T s, T g, T gd, T gdd) const {
-    T sp, cp;
-    phase(s, sp, cp);
+  // f and its derivatives from the modal sums and the excitation phase (sp, cp) at offset s.
+  VS_HD Sample<T> finish(T s, T g, T gd, T gdd, T sp, T cp) const {
     const T gs = b.gs_cur[l], gc = b.gc_cur[l], om = b.omega[l], forcing = gs * sp + gc * cp;
     g += forcing + b.g0_cur[l];
     gd += om * (gs * cp - gc * sp);
@@ -118,26 +128,42 @@ template <class T> VS_HD bool excluded(const Sample<T>& a, const Sample<T>& b, T
   return reach(a.f, a.d) + reach(b.f, -b.d) > b.s - a.s;
 }
 
-// Root in (a, b) of the cubic Hermite interpolant of f (bisection on the cubic; no evaluation of f).
+// Root in (a, b) of the quintic Hermite interpolant of f (from f, f', f'' at both ends; no evaluation of f):
+// Newton on the quintic, safeguarded by bisection of the bracket [0, 1] of u (f(a) <= 0 < f(b)).
 template <class T> VS_HD T hermite_root(const Sample<T>& a, const Sample<T>& b) {
   const T len = b.s - a.s;
-  auto cubic = [&](T u) { // u in [0, 1]
-    const T u2 = u * u, u3 = u2 * u;
-    return (2 * u3 - 3 * u2 + 1) * a.f + (u3 - 2 * u2 + u) * len * a.d + (-2 * u3 + 3 * u2) * b.f +
-           (u3 - u2) * len * b.d;
-  };
-  T lo = 0, hi = 1;
-  for (int it = 0; it < 30; ++it) {
-    const T mid = (lo + hi) / 2;
-    (cubic(mid) > 0 ? hi : lo) = mid;
+  const T f0 = a.f, d0 = a.d * len, c0 = a.dd * len * len / 2, f1 = b.f, d1 = b.d * len, c1 = b.dd * len * len / 2;
+  // p(u) = f0 + d0 u + c0 u^2 + k3 u^3 + k4 u^4 + k5 u^5 with p, p', p'' matching f1, d1, 2 c1 at u = 1.
+  const T r0 = f1 - f0 - d0 - c0, r1 = d1 - d0 - 2 * c0, r2 = 2 * c1 - 2 * c0;
+  const T k3 = 10 * r0 - 4 * r1 + r2 / 2, k4 = -15 * r0 + 7 * r1 - r2, k5 = 6 * r0 - 3 * r1 + r2 / 2;
+  T lo = 0, hi = 1, u = f0 / (f0 - f1);
+  for (int it = 0; it < 60; ++it) {
+    const T p = f0 + u * (d0 + u * (c0 + u * (k3 + u * (k4 + u * k5))));
+    const T dp = d0 + u * (2 * c0 + u * (3 * k3 + u * (4 * k4 + u * 5 * k5)));
+    (p > 0 ? hi : lo) = u;
+    T next = dp != 0 ? u - p / dp : (lo + hi) / 2;
+    if (std::abs(next - u) <= 4 * std::numeric_limits<T>::epsilon()) return a.s + len * next;
+    if (!(next > lo && next < hi)) next = (lo + hi) / 2;
+    u = next;
   }
-  return a.s + len * (lo + hi) / 2;
+  return a.s + len * u;
+}
+
+// Carries a (x, x') pair of one mode forward by a short d with the third-order Taylor series of its free
+// oscillator x'' = -2 z w x' - w^2 x (two_zw = 2 z w, w2 = w^2); the truncation is O((w d)^4).
+template <class T> VS_HD void taylor_advance(T& x, T& v, T two_zw, T w2, T d) {
+  const T a = -two_zw * v - w2 * x, j = -two_zw * a - w2 * v, q = -two_zw * j - w2 * a;
+  x += d * (v + d * (a / 2 + d * j / 6));
+  v += d * (a + d * (j / 2 + d * q / 6));
 }
 
 // Safeguarded Halley iteration for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b), started
-// from the root of the cubic Hermite interpolant. Returns an evaluated point within tol of the root; its state goes to `at`.
+// from the root of the quintic Hermite interpolant. Returns a point within tol of the root and its state in `at`:
+// evaluated exactly or, once the Halley correction is below 1e-5 of the bracket (where its cubic convergence
+// leaves an error far below rounding), the last exact state carried over that correction by Taylor series.
 template <class T>
 VS_HD T locate_root(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol, LaneState<T>& at) {
+  const T len = hi.s - lo.s;
   T t = hermite_root(lo, hi);
   for (int it = 0; it < 100; ++it) {
     if (!(t > lo.s && t < hi.s)) t = lo.s - lo.f * (hi.s - lo.s) / (hi.f - lo.f);
@@ -147,17 +173,33 @@ VS_HD T locate_root(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> lo,
     (p.f > 0 ? hi : lo) = p;
     const T den = 2 * p.d * p.d - p.f * p.dd;
     const T next = den > 0 ? t - 2 * p.f * p.d / den : (p.d > 0 ? t - p.f / p.d : t);
-    if (std::abs(next - t) <= tol || hi.s - lo.s <= tol || it == 99) return t;
+    const T step = next - t;
+    if (std::abs(step) <= tol || hi.s - lo.s <= tol || it == 99) return t;
+    if (std::abs(step) <= T(1e-5) * len && next > lo.s && next < hi.s) {
+      const int j = lv.st();
+      for (int i = 0; i < lv.n; ++i) {
+        const size_t m = static_cast<size_t>(i) * lv.W + lv.l;
+        const T tz = lv.b.two_zw[j][m], w2 = lv.b.w2[j][m];
+        taylor_advance(at.x[i], at.v[i], tz, w2, step);
+        taylor_advance(at.phi[0][i], at.phi[2][i], tz, w2, step);
+        taylor_advance(at.phi[1][i], at.phi[3][i], tz, w2, step);
+      }
+      at.s = next;
+      return next;
+    }
     t = next;
   }
   return t; // not reached
 }
 
-// Earliest offset in (a, b] where f crosses zero upward, proven absent or located to rounding level.
-// The state at the event goes to `at`.
+/// Outcome of the crossing search over one interval.
+enum class Crossing { None, Found, Unresolved };
+
+// Earliest offset in (a, b] where f crosses zero upward, proven absent or located to rounding level (the state at
+// the event goes to `at`); Unresolved when kMaxBisections exact evaluations did not settle it.
 template <class T>
-VS_HD bool first_crossing(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T M, T& event,
-                          LaneState<T>& at) {
+VS_HD Crossing first_crossing(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T M, T& event,
+                              LaneState<T>& at) {
   const T h = lv.b.h[lv.l];
   const T min_width = h * 64 * std::numeric_limits<T>::epsilon();
   const T tol = lv.b.root_tolerance > 0 ? h * static_cast<T>(lv.b.root_tolerance)
@@ -165,7 +207,7 @@ VS_HD bool first_crossing(const EventLane<T>& lv, const LaneState<T>& o, Sample<
   const T noise = lv.b.noise[lv.l];
   M = std::max(M, std::numeric_limits<T>::min());
   Sample<T> stack[kStackDepth][2];
-  int sp = 0;
+  int sp = 0, bisections = 0;
   stack[sp][0] = a, stack[sp][1] = b, ++sp;
   while (sp > 0) {
     --sp;
@@ -176,16 +218,17 @@ VS_HD bool first_crossing(const EventLane<T>& lv, const LaneState<T>& o, Sample<
       const bool monotone = u.d > 0 && w.d > 0 && u.d + w.d > M * len;
       if (monotone || len <= min_width || sp + 2 > kStackDepth) {
         event = locate_root(lv, o, u, w, tol, at);
-        return true;
+        return Crossing::Found;
       }
     } else if (excluded(u, w, M, noise) || len <= min_width || sp + 2 > kStackDepth) {
       continue; // no crossing, or a graze below the resolution of T
     }
+    if (++bisections > kMaxBisections) return Crossing::Unresolved;
     const Sample<T> mid = lv.evaluate(o, u.s + len / 2, nullptr);
     stack[sp][0] = mid, stack[sp][1] = w, ++sp;
     stack[sp][0] = u, stack[sp][1] = mid, ++sp;
   }
-  return false;
+  return Crossing::None;
 }
 
 // Carries the lane's scratch tangents with the propagator stored in `at`.
@@ -351,7 +394,19 @@ VS_HD void handle_lane_step(const ModalView<T>& km, const LaneView<T>& b, const 
   using namespace detail;
   if (b.status[l] != kLaneOk) return;
   const int W = b.W, n = km.n;
-  const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k)};
+  if (!std::isfinite(b.curvature[l])) { // the state has overflowed: nothing below can be trusted
+    b.status[l] = kLaneNonFinite;
+    return;
+  }
+  // The state's scale (noise / resolution) far beyond the linear response: with truncated modes and a stiff
+  // contact, the T01 / T10 cycle of repeated contacts can gain energy (issue 6 notes); the lane is no longer physical.
+  const T linear = std::sqrt(b.gs[0][l] * b.gs[0][l] + b.gc[0][l] * b.gc[0][l]) + std::abs(b.g0[0][l]);
+  const T unit = std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon());
+  if (linear > 0 && b.noise[l] > T(1e6) * unit * linear) {
+    b.status[l] = kLaneDiverged;
+    return;
+  }
+  const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k), ph.sin(k + 1), ph.cos(k + 1)};
   const T* xr = b.x_read(flip) + l;
   const T* vr = b.v_read(flip) + l;
   T* xw = b.x_write(flip) + l;
@@ -376,8 +431,9 @@ VS_HD void handle_lane_step(const ModalView<T>& km, const LaneView<T>& b, const 
   for (int events = 0;; ++events) {
     T te;
     LaneState<T> at;
-    if (!first_crossing(lv, o, f0, f1, b.curvature[l], te, at)) break;
-    if (events == kMaxEventsPerStep) {
+    const Crossing c = first_crossing(lv, o, f0, f1, b.curvature[l], te, at);
+    if (c == Crossing::None) break;
+    if (events == kMaxEventsPerStep || c == Crossing::Unresolved) {
       b.status[l] = kLaneEventStorm;
       return;
     }

@@ -89,5 +89,38 @@ TEST(FailStiff, OdeintStepsGrowWithStiffnessKernelAgrees) {
   EXPECT_GT(previous, 5 * first) << "k = 1e10 against 1e5";
 }
 
+TEST(FailStiff, TooFewModesForTheContactDivergeAndAreFlagged) {
+  // At k = 1e10 N/m, N = 8 modes per state are too few for the T01 / T10 cycle of repeated contacts: it gains
+  // energy at every few contacts (the truncated projections are no contraction in the stiff state's energy). Odeint,
+  // integrating the same switched equations independently, shows the same growth, so it is the model's truncation,
+  // not the kernel's propagation; N = 16 is stable. The kernel must flag such lanes (kLaneDiverged), and quickly.
+  const std::vector<LaneSpec> lanes = {LaneSpec{.omega_star = 1.3}, LaneSpec{.omega_star = 1.9},
+                                       LaneSpec{.omega_star = 2.7}};
+  KernelConfig cfg;
+  cfg.transient = 0;
+  cfg.record = 80;
+  Params p = paper2007();
+  p.contact.k = 1e10;
+  p.modes = 16;
+  const ModalModel stable = solve_modes(p).modal();
+  LaneResults ok, bad;
+  run_lanes(stable, lanes, cfg, Precision::Double, Target::Best, ok);
+  const ModalModel few = model_at(1e10);
+  run_lanes(few, lanes, cfg, Precision::Double, Target::Best, bad);
+  double physical = 0;
+  for (size_t l = 0; l < lanes.size(); ++l) {
+    EXPECT_EQ(ok.status[l], kLaneOk) << "N = 16, omega* = " << lanes[l].omega_star;
+    EXPECT_EQ(bad.status[l], kLaneDiverged) << "N = 8, omega* = " << lanes[l].omega_star;
+    for (const ImpactRecord& r : lane_impacts(ok, l)) physical = std::max(physical, std::abs(r.impulse_star));
+  }
+  ASSERT_GT(physical, 0);
+  const std::vector<ImpactRecord> grown = odeint_impacts(few, lanes[0], 0, 15, 1e-10);
+  double largest = 0;
+  for (const ImpactRecord& r : grown) largest = std::max(largest, std::abs(r.impulse_star));
+  std::printf("[stiff] k = 1e10, N = 8: odeint's impulses reach %.2e after 15 periods; N = 16's largest %.2e\n",
+              largest, physical);
+  EXPECT_GT(largest, 100 * physical);
+}
+
 } // namespace
 } // namespace vs::test

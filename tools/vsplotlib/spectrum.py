@@ -139,8 +139,8 @@ def run(args):
         ax.plot(x, y, color="#14325c", **point)
 
     # Lanes that did not finish cleanly: a rug along the bottom, one tick per lane.
-    short = {1: "non-finite", 2: "too many impacts", 3: "chatter"}
-    for code, colour in ((1, "#d62728"), (2, "#ff7f0e"), (3, "#9467bd")):
+    short = {1: "non-finite", 2: "too many impacts", 3: "chatter", 5: "diverged"}
+    for code, colour in ((1, "#d62728"), (2, "#ff7f0e"), (3, "#9467bd"), (5, "#8c564b")):
         sel = (status == code)
         sel &= (sw.omega >= xlim[0]) & (sw.omega <= xlim[1])
         if np.any(sel):
