@@ -30,6 +30,8 @@ target_link_libraries(vibrosweep_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX to
 # One translation unit per instruction set; kernels/run_lanes.cpp picks among them at run time.
 set_source_files_properties(kernels/arch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(kernels/arch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+set_source_files_properties(kernels/exp_sincos_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(kernels/exp_sincos_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
 target_compile_definitions(vibrosweep_core PUBLIC VIBROSWEEP_VERSION="${PROJECT_VERSION}")
 include(cmake/cuda.cmake)
 

@@ -8,8 +8,8 @@
 
 namespace vs::kernel {
 
-/// Mode arrays, plus one slot for the excitation phase, padded to whole SSE2 batches.
-inline constexpr int kModeSlots = (kMaxModes + 1 + 3) / 4 * 4;
+/// Mode arrays, plus one slot for the excitation phase, padded to whole AVX-512 double batches.
+inline constexpr int kModeSlots = (kMaxModes + 1 + 7) / 8 * 8;
 
 /// Host version (kernels/exp_sincos_host.hpp, inline where nvcc is not compiling): double SSE2 batches (the x86-64
 /// baseline) rounded to T, entries up to the next whole batch computed too and ignored; long double: libm per entry.

@@ -9,16 +9,15 @@
 
 namespace vs::kernel {
 
-template <class T> inline void exp_sincos_host(T* decay, T* angle, int n, T* e, T* s, T* c) {
-  if constexpr (sizeof(T) > sizeof(double)) { // the long double reference: libm at full precision
-    for (int i = 0; i < n; ++i) e[i] = std::exp(decay[i]), s[i] = std::sin(angle[i]), c[i] = std::cos(angle[i]);
-    return;
-  }
-  using B = xsimd::batch<double, xsimd::sse2>;
+/// exp and sincos of n entries in double batches of instruction set Arch, rounded to T; entries up to the next whole
+/// batch are computed too and ignored (the arrays hold kModeSlots). Reference: xsimd's exp and sincos, 1-2 ulp.
+template <class T, class Arch> inline void exp_sincos_batch(T* decay, T* angle, int n, T* e, T* s, T* c) {
+  using B = xsimd::batch<double, Arch>;
   constexpr int w = static_cast<int>(B::size);
+  static_assert(kModeSlots % w == 0, "mode slots must be whole batches");
   for (int i = n; i % w != 0; ++i) decay[i] = angle[i] = 0;
   for (int i = 0; i < n; i += w) {
-    alignas(16) double d[w], a[w], eo[w], so[w], co[w];
+    alignas(64) double d[w], a[w], eo[w], so[w], co[w];
     for (int k = 0; k < w; ++k) d[k] = decay[i + k], a[k] = angle[i + k];
     xsimd::exp(B::load_aligned(d)).store_aligned(eo);
     const auto [bs, bc] = xsimd::sincos(B::load_aligned(a));
@@ -28,5 +27,18 @@ template <class T> inline void exp_sincos_host(T* decay, T* angle, int n, T* e, 
       e[i + k] = static_cast<T>(eo[k]), s[i + k] = static_cast<T>(so[k]), c[i + k] = static_cast<T>(co[k]);
   }
 }
+
+template <class T> inline void exp_sincos_host(T* decay, T* angle, int n, T* e, T* s, T* c) {
+  if constexpr (sizeof(T) > sizeof(double)) { // the long double reference: libm at full precision
+    for (int i = 0; i < n; ++i) e[i] = std::exp(decay[i]), s[i] = std::sin(angle[i]), c[i] = std::cos(angle[i]);
+  } else {
+    exp_sincos_batch<T, xsimd::sse2>(decay, angle, n, e, s, c);
+  }
+}
+
+/// exp and sincos in AVX2+FMA batches (kernels/exp_sincos_avx2.cpp, compiled for that instruction set).
+template <class T> void exp_sincos_avx2(T* decay, T* angle, int n, T* e, T* s, T* c);
+/// exp and sincos in AVX-512F batches (kernels/exp_sincos_avx512.cpp, compiled for that instruction set).
+template <class T> void exp_sincos_avx512(T* decay, T* angle, int n, T* e, T* s, T* c);
 
 } // namespace vs::kernel

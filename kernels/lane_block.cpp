@@ -154,7 +154,7 @@ template <class T> LaneView<T> LaneBlock<T>::view() {
   v.impacts = impacts.data(), v.capacity = capacity;
   v.periods = periods, v.transient = transient, v.record = record, v.strobe = strobe;
   v.lyap_blocks = lyap_blocks.data(), v.strobe_ring = strobe_ring.data(), v.strobe_ring_state = strobe_ring_state.data();
-  v.on_switch = on_switch, v.switch_ctx = switch_ctx;
+  v.on_switch = on_switch, v.switch_ctx = switch_ctx, v.exp_sincos = exp_sincos;
   v.safety = safety, v.resolution = resolution, v.root_tolerance = root_tolerance;
   return v;
 }

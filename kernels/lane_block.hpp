@@ -60,6 +60,7 @@ template <class T> struct LaneBlock {
   std::vector<double> strobe_ring;             ///< [lane][k][2N], k = period boundary modulo strobe
   std::vector<int32_t> strobe_ring_state;      ///< [lane][k]
   SwitchHook on_switch = nullptr; ///< if set, called on every switch of lane 0 (traces)
+  ExpSincosFn<T> exp_sincos = nullptr; ///< the batch exp/sincos of the event code (null: SSE2, the reference)
   void* switch_ctx = nullptr;
   double safety = 1;        ///< KernelConfig::safety
   double resolution = 0;    ///< KernelConfig::graze_resolution

@@ -85,7 +85,12 @@ template <class T> struct EventLane {
     }
     decay[n] = 0; // slot n: the excitation phase advance
     angle[n] = b.omega[l] * s;
-    exp_sincos(decay, angle, n + 1, ex, sn_, cs_);
+#ifndef __CUDA_ARCH__
+    if (b.exp_sincos)
+      b.exp_sincos(decay, angle, n + 1, ex, sn_, cs_);
+    else
+#endif
+      exp_sincos(decay, angle, n + 1, ex, sn_, cs_);
     T g = 0, gd = 0, gdd = 0;
     for (int i = 0; i < n; ++i) {
       const size_t at = static_cast<size_t>(i) * W + l;

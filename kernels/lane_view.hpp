@@ -34,6 +34,9 @@ template <class T> struct PhaseView {
 /// Called on every state switch of lane 0 (host only: traces); ctx is the caller's.
 using SwitchHook = void (*)(void* ctx, double time_star, int to);
 
+/// Host exp and sincos of n modal arguments (kernels/exp_sincos_host.hpp), one per instruction set.
+template <class T> using ExpSincosFn = void (*)(T* decay, T* angle, int n, T* e, T* s, T* c);
+
 /// W lanes' structure-of-arrays data (LaneBlock's fields, or device buffers of every lane of a call): arrays are
 /// [mode][lane] with lane stride W, [entry][mode][lane], or [lane].
 template <class T> struct LaneView {
@@ -62,6 +65,7 @@ template <class T> struct LaneView {
   double* strobe_ring = nullptr;       ///< [lane][k][2N]
   int32_t* strobe_ring_state = nullptr; ///< [lane][k]
   SwitchHook on_switch = nullptr;      ///< host only
+  ExpSincosFn<T> exp_sincos = nullptr; ///< host only: the target's batch exp/sincos (null: SSE2, or the GPU's)
   void* switch_ctx = nullptr;
   double safety = 1, resolution = 0, root_tolerance = 0;
 

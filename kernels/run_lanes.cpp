@@ -1,6 +1,7 @@
 // The one dispatch point: picks the instruction set, splits lanes into blocks and runs them with OpenMP.
 #include "kernels/arch_kernels.hpp"
 #include "kernels/collect_lane.hpp"
+#include "kernels/exp_sincos_host.hpp"
 #include "model/modal_model.hpp"
 #include "kernels/kernel_api.hpp"
 #include "model/params.hpp"
@@ -44,6 +45,20 @@ template <class T> BlockFn<T> block_function(Target t) {
   }
 }
 
+// The event code's exp/sincos for lanes in full batches of target t (the scalar path and long double keep SSE2 or
+// libm: they are the reference).
+template <class T> kernel::ExpSincosFn<T> exp_sincos_function(Target t) {
+  if constexpr (std::is_same_v<T, long double>) {
+    return nullptr;
+  } else {
+    switch (t) {
+    case Target::AVX2: return &kernel::exp_sincos_avx2<T>;
+    case Target::AVX512: return &kernel::exp_sincos_avx512<T>;
+    default: return nullptr;
+    }
+  }
+}
+
 template <class T>
 void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, Target target,
                LaneResults& out, const std::vector<LaneStart>* starts) {
@@ -57,6 +72,7 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
   const int N = model.modes;
   kernel::size_results(out, n, N, cfg);
   const BlockFn<T> batch = block_function<T>(target), scalar = block_function<T>(Target::Scalar);
+  const kernel::ExpSincosFn<T> batch_math = exp_sincos_function<T>(target);
   // Full batches first, then the tail one lane at a time on the scalar path.
 #pragma omp parallel
   {
@@ -66,6 +82,7 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
       const bool tail = blk >= full;
       const int first = tail ? full * W + (blk - full) : blk * W, width = tail ? 1 : W;
       b.init(km, lanes.data() + first, starts ? starts->data() + first : nullptr, width, width, cfg);
+      b.exp_sincos = tail ? nullptr : batch_math;
       (tail ? scalar : batch)(km, b, cfg, ph);
       for (int l = 0; l < width; ++l) {
         const auto* begin = b.impacts.data() + static_cast<size_t>(l) * b.capacity;

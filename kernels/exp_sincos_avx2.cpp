@@ -1,0 +1,13 @@
+// The event code's exp and sincos in avx2 batches, for lanes that run on the avx2 target.
+#include "kernels/exp_sincos_host.hpp"
+
+namespace vs::kernel {
+
+template <class T> void exp_sincos_avx2(T* decay, T* angle, int n, T* e, T* s, T* c) {
+  exp_sincos_batch<T, xsimd::fma3<xsimd::avx2>>(decay, angle, n, e, s, c);
+}
+
+template void exp_sincos_avx2(float*, float*, int, float*, float*, float*);
+template void exp_sincos_avx2(double*, double*, int, double*, double*, double*);
+
+} // namespace vs::kernel
