@@ -215,7 +215,8 @@ TEST(CliSweep, AutoOptionsRejectBadValues) {
       {{"--precision", "auto", "--accuracy", "0"}, {"--accuracy", "0", "[1e-7, 0.1]"}},
       {{"--accuracy", "1e-3"}, {"--accuracy", "--precision auto"}},
       {{"--precision", "fast"}, {"--precision", "fast", "double, float or auto"}},
-      {{"--modes", "fast"}, {"model.modes", "fast"}},
+      {{"--modes", "fast"}, {"--modes", "fast", "[1, 100] or auto"}},
+      {{"--modes", "0"}, {"--modes", "0", "[1, 100] or auto"}},
       {{"--precision", "auto", "--continuation", "up"}, {"--precision auto", "--continuation"}},
   };
   for (const auto& [extra, needles] : cases) {

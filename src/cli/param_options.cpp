@@ -2,6 +2,8 @@
 
 #include "model/param_input.hpp"
 
+#include <cstdlib>
+
 namespace vs::cli {
 
 void ParamOptions::add_to(CLI::App& app) {
@@ -18,7 +20,14 @@ Params ParamOptions::load() const {
   if (auto_modes() && !allow_auto_modes)
     throw UsageError("--modes = auto: only sweep chooses the mode count; give a number in [1, " +
                      std::to_string(kMaxModes) + "]");
-  if (!modes.empty() && !auto_modes()) all.push_back("model.modes=" + modes);
+  if (!modes.empty() && !auto_modes()) {
+    char* end = nullptr;
+    const long n = std::strtol(modes.c_str(), &end, 10);
+    if (end == modes.c_str() || *end != '\0' || n < 1 || n > kMaxModes)
+      throw UsageError("--modes = " + modes + ": must be an integer in [1, " + std::to_string(kMaxModes) + "]" +
+                       (allow_auto_modes ? " or auto" : ""));
+    all.push_back("model.modes=" + modes);
+  }
   return load_params(preset, config, all);
 }
 
