@@ -12,29 +12,23 @@
 
 namespace vs::kernel {
 
-/// Rigorous bound on |g''| for all later times of a segment in state s: sum |psi| w (1 + 2 xi) sqrt(x'^2 + w^2 x^2)
-/// (the free damped oscillator's energy never grows) plus Omega^2 times the forcing amplitude of g.
-template <class T>
-VS_HD T curvature_bound(const ModalView<T>& km, int s, const T* x, const T* v, int stride, T xi, T omega, T gs, T gc) {
-  T m = 0;
-  for (int i = 0; i < km.n; ++i) {
-    const T w = km.w(s, i), xv = x[i * stride], vv = v[i * stride];
-    m += std::abs(km.psi(s, i)) * w * (1 + 2 * xi) * std::sqrt(vv * vv + w * w * xv * xv);
-  }
-  return m + omega * omega * std::sqrt(gs * gs + gc * gc);
-}
-
-/// Recomputes lane l's curvature bound and detector margin from its state x, v (mode 0, then every stride).
+/// Recomputes lane l's detector data from its state x, v (mode 0, then every stride): the rigorous bound on |g''|
+/// for all later times of the segment, sum |psi| w (1 + 2 xi) r + Omega^2 |forcing of g| with r = sqrt(x'^2 + w^2 x^2)
+/// (the free damped oscillator's energy never grows), the margin it gives the batch test, and the rounding level of
+/// f from the gap's scale sum |psi| r / w + |forcing| + |g0| (one square root per mode serves both).
 template <class T>
 VS_HD void refresh_bound(const ModalView<T>& km, const LaneView<T>& b, int l, const T* x, const T* v, int stride) {
   const int s = b.state[l];
-  b.curvature[l] = curvature_bound(km, s, x, v, stride, b.xi[s][l], b.omega[l], b.gs[s][l], b.gc[s][l]);
-  b.margin[l] = static_cast<T>(b.safety) * b.curvature[l] * b.h[l] * b.h[l] / 8;
-  T scale = std::sqrt(b.gs[s][l] * b.gs[s][l] + b.gc[s][l] * b.gc[s][l]) + std::abs(b.g0[s][l]);
+  const T xi = b.xi[s][l], forcing = std::sqrt(b.gs[s][l] * b.gs[s][l] + b.gc[s][l] * b.gc[s][l]);
+  T curvature = 0, scale = forcing + std::abs(b.g0[s][l]);
   for (int i = 0; i < b.n; ++i) {
-    const T xv = x[i * stride], vv = v[i * stride] / km.w(s, i);
-    scale += std::abs(km.psi(s, i)) * std::sqrt(xv * xv + vv * vv);
+    const T w = km.w(s, i), xv = x[i * stride], vv = v[i * stride], psi = std::abs(km.psi(s, i));
+    const T r = std::sqrt(vv * vv + w * w * xv * xv);
+    curvature += psi * w * (1 + 2 * xi) * r;
+    scale += psi * r / w;
   }
+  b.curvature[l] = curvature + b.omega[l] * b.omega[l] * forcing;
+  b.margin[l] = static_cast<T>(b.safety) * b.curvature[l] * b.h[l] * b.h[l] / 8;
   b.noise[l] = std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon()) * scale;
 }
 
