@@ -162,6 +162,46 @@ template <class T> VS_HD void taylor_advance(T& x, T& v, T two_zw, T w2, T d) {
   v += d * (a + d * (j / 2 + d * q / 6));
 }
 
+// Carries lane l's state `at` (and, with tangents, its propagator) forward by a short d with taylor_advance.
+template <class T> VS_HD void taylor_state(const LaneView<T>& b, int l, LaneState<T>& at, T d) {
+  const int j = b.state[l];
+  for (int i = 0; i < b.n; ++i) {
+    const size_t m = static_cast<size_t>(i) * b.W + l;
+    const T tz = b.two_zw[j][m], w2 = b.w2[j][m];
+    taylor_advance(at.x[i], at.v[i], tz, w2, d);
+    if (b.nt > 0) {
+      taylor_advance(at.phi[0][i], at.phi[2][i], tz, w2, d);
+      taylor_advance(at.phi[1][i], at.phi[3][i], tz, w2, d);
+    }
+  }
+}
+
+// The point inside the bracket (lo, hi) where locate_root evaluates next: t, or the secant root, or the midpoint.
+template <class T> VS_HD T bracket_guard(T t, const Sample<T>& lo, const Sample<T>& hi) {
+  if (!(t > lo.s && t < hi.s)) t = lo.s - lo.f * (hi.s - lo.s) / (hi.f - lo.f);
+  if (!(t > lo.s && t < hi.s)) t = lo.s + (hi.s - lo.s) / 2;
+  return t;
+}
+
+/// What one Halley iteration decided.
+enum class Halley { Next, Done, DoneTaylor };
+
+// One iteration of locate_root after the exact sample p at t: narrows the bracket and moves t to the next iterate
+// (Next); Done: the root is t; DoneTaylor: the root is the new t, `step` past the sampled point (len: the initial
+// bracket's length, it: the iteration count).
+template <class T>
+VS_HD Halley halley_step(Sample<T>& lo, Sample<T>& hi, T len, T tol, int it, const Sample<T>& p, T& t, T& step) {
+  if (p.f == 0) return Halley::Done;
+  (p.f > 0 ? hi : lo) = p;
+  const T den = 2 * p.d * p.d - p.f * p.dd;
+  const T next = den > 0 ? t - 2 * p.f * p.d / den : (p.d > 0 ? t - p.f / p.d : t);
+  step = next - t;
+  if (std::abs(step) <= tol || hi.s - lo.s <= tol || it == 99) return Halley::Done;
+  t = next;
+  if (std::abs(step) <= T(1e-5) * len && next > lo.s && next < hi.s) return Halley::DoneTaylor;
+  return Halley::Next;
+}
+
 // Safeguarded Halley iteration for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b), started
 // from the root of the quintic Hermite interpolant. Returns a point within tol of the root and its state in `at`:
 // evaluated exactly or, once the Halley correction is below 1e-5 of the bracket (where its cubic convergence
@@ -170,31 +210,43 @@ template <class T>
 VS_HD T locate_root(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol, LaneState<T>& at) {
   const T len = hi.s - lo.s;
   T t = hermite_root(lo, hi);
-  for (int it = 0; it < 100; ++it) {
-    if (!(t > lo.s && t < hi.s)) t = lo.s - lo.f * (hi.s - lo.s) / (hi.f - lo.f);
-    if (!(t > lo.s && t < hi.s)) t = lo.s + (hi.s - lo.s) / 2;
+  for (int it = 0;; ++it) {
+    t = bracket_guard(t, lo, hi);
     const Sample<T> p = lv.evaluate(o, t, &at);
-    if (p.f == 0) return t;
-    (p.f > 0 ? hi : lo) = p;
-    const T den = 2 * p.d * p.d - p.f * p.dd;
-    const T next = den > 0 ? t - 2 * p.f * p.d / den : (p.d > 0 ? t - p.f / p.d : t);
-    const T step = next - t;
-    if (std::abs(step) <= tol || hi.s - lo.s <= tol || it == 99) return t;
-    if (std::abs(step) <= T(1e-5) * len && next > lo.s && next < hi.s) {
-      const int j = lv.st();
-      for (int i = 0; i < lv.n; ++i) {
-        const size_t m = static_cast<size_t>(i) * lv.W + lv.l;
-        const T tz = lv.b.two_zw[j][m], w2 = lv.b.w2[j][m];
-        taylor_advance(at.x[i], at.v[i], tz, w2, step);
-        taylor_advance(at.phi[0][i], at.phi[2][i], tz, w2, step);
-        taylor_advance(at.phi[1][i], at.phi[3][i], tz, w2, step);
-      }
-      at.s = next;
-      return next;
+    T step = 0;
+    const Halley r = halley_step(lo, hi, len, tol, it, p, t, step);
+    if (r == Halley::Next) continue;
+    if (r == Halley::DoneTaylor) {
+      taylor_state(lv.b, lv.l, at, step);
+      at.s = t;
     }
-    t = next;
+    return t;
   }
-  return t; // not reached
+}
+
+/// How the crossing search treats one interval.
+enum class Interval { Clear, Root, Split };
+
+// Interval [u, w] of the crossing search: Clear (no crossing above the resolution `noise`), Root (a single upward
+// crossing to locate), or Split (undecided: bisect). `last`: no room to split, so decide.
+template <class T> VS_HD Interval classify_interval(const Sample<T>& u, const Sample<T>& w, T M, T noise, T min_width, bool last) {
+  const T len = w.s - u.s;
+  if (len <= 0) return Interval::Clear;
+  if (w.f > noise) {
+    const bool monotone = u.d > 0 && w.d > 0 && u.d + w.d > M * len;
+    return monotone || len <= min_width || last ? Interval::Root : Interval::Split;
+  }
+  return excluded(u, w, M, noise) || len <= min_width || last ? Interval::Clear : Interval::Split;
+}
+
+// The crossing search's shortest interval worth splitting, root tolerance and curvature bound for lane l.
+template <class T> struct SearchLimits {
+  T min_width, tol, M;
+};
+template <class T> VS_HD SearchLimits<T> search_limits(const LaneView<T>& b, int l) {
+  const T h = b.h[l];
+  const T tol = b.root_tolerance > 0 ? h * static_cast<T>(b.root_tolerance) : h * 4 * std::numeric_limits<T>::epsilon();
+  return {h * 64 * std::numeric_limits<T>::epsilon(), tol, std::max(b.curvature[l], std::numeric_limits<T>::min())};
 }
 
 /// Outcome of the crossing search over one interval.
@@ -203,33 +255,24 @@ enum class Crossing { None, Found, Unresolved };
 // Earliest offset in (a, b] where f crosses zero upward, proven absent or located to rounding level (the state at
 // the event goes to `at`); Unresolved when kMaxBisections exact evaluations did not settle it.
 template <class T>
-VS_HD Crossing first_crossing(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T M, T& event,
+VS_HD Crossing first_crossing(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T& event,
                               LaneState<T>& at) {
-  const T h = lv.b.h[lv.l];
-  const T min_width = h * 64 * std::numeric_limits<T>::epsilon();
-  const T tol = lv.b.root_tolerance > 0 ? h * static_cast<T>(lv.b.root_tolerance)
-                                        : h * 4 * std::numeric_limits<T>::epsilon();
+  const SearchLimits<T> lim = search_limits(lv.b, lv.l);
   const T noise = lv.b.noise[lv.l];
-  M = std::max(M, std::numeric_limits<T>::min());
   Sample<T> stack[kStackDepth][2];
   int sp = 0, bisections = 0;
   stack[sp][0] = a, stack[sp][1] = b, ++sp;
   while (sp > 0) {
     --sp;
     const Sample<T> u = stack[sp][0], w = stack[sp][1];
-    const T len = w.s - u.s;
-    if (len <= 0) continue;
-    if (w.f > noise) {
-      const bool monotone = u.d > 0 && w.d > 0 && u.d + w.d > M * len;
-      if (monotone || len <= min_width || sp + 2 > kStackDepth) {
-        event = locate_root(lv, o, u, w, tol, at);
-        return Crossing::Found;
-      }
-    } else if (excluded(u, w, M, noise) || len <= min_width || sp + 2 > kStackDepth) {
-      continue; // no crossing, or a graze below the resolution of T
+    const Interval c = classify_interval(u, w, lim.M, noise, lim.min_width, sp + 2 > kStackDepth);
+    if (c == Interval::Clear) continue; // no crossing, or a graze below the resolution of T
+    if (c == Interval::Root) {
+      event = locate_root(lv, o, u, w, lim.tol, at);
+      return Crossing::Found;
     }
     if (++bisections > kMaxBisections) return Crossing::Unresolved;
-    const Sample<T> mid = lv.evaluate(o, u.s + len / 2, nullptr);
+    const Sample<T> mid = lv.evaluate(o, u.s + (w.s - u.s) / 2, nullptr);
     stack[sp][0] = mid, stack[sp][1] = w, ++sp;
     stack[sp][0] = u, stack[sp][1] = mid, ++sp;
   }
@@ -387,6 +430,79 @@ template <class T> VS_HD T turning_max(const EventLane<T>& lv, const LaneState<T
   return best.f;
 }
 
+
+// Whether lane l can take an event step: its status is ok and its state finite and physical (flags it otherwise).
+template <class T> VS_HD bool lane_step_admissible(const LaneView<T>& b, int l) {
+  if (b.status[l] != kLaneOk) return false;
+  if (!std::isfinite(b.curvature[l])) { // the state has overflowed: nothing below can be trusted
+    b.status[l] = kLaneNonFinite;
+    return false;
+  }
+  // The state's scale (noise / resolution) far beyond the linear response: with truncated modes and a stiff
+  // contact, the T01 / T10 cycle of repeated contacts can gain energy (issue 6 notes); the lane is no longer physical.
+  const T linear = std::sqrt(b.gs[0][l] * b.gs[0][l] + b.gc[0][l] * b.gc[0][l]) + std::abs(b.g0[0][l]);
+  const T unit = std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon());
+  if (linear > 0 && b.noise[l] > T(1e6) * unit * linear) {
+    b.status[l] = kLaneDiverged;
+    return false;
+  }
+  return true;
+}
+
+// The end of lane l's event step once no crossing is left in (o.s, h]: grazing approach, and the step-end state
+// `end`, its tangents and f1 written back if the lane switched.
+template <class T>
+VS_HD void complete_lane_step(const EventLane<T>& lv, const LaneState<T>& o, const LaneState<T>& end, Sample<T> f0,
+                              Sample<T> f1, bool moved, int m, bool flip, const KernelConfig& cfg) {
+  const LaneView<T>& b = lv.b;
+  const int l = lv.l, W = lv.W, n = lv.n;
+  if (!std::isfinite(f1.f)) b.status[l] = kLaneNonFinite;
+  if (m >= cfg.transient && f0.d > 0 && f1.d < 0) // a turning point toward a switch that did not happen
+    b.approach[l] = std::min(b.approach[l], -turning_max(lv, o, f0, f1));
+  if (!moved) return;
+  T* xw = b.x_write(flip) + l;
+  T* vw = b.v_write(flip) + l;
+  for (int i = 0; i < n; ++i) xw[i * W] = end.x[i], vw[i * W] = end.v[i];
+  propagate_tangents(b, end);
+  const size_t nw = static_cast<size_t>(n) * W;
+  T* txw = b.tx_write(flip) + l;
+  T* tvw = b.tv_write(flip) + l;
+  for (int j = 0; j < b.nt; ++j)
+    for (int i = 0; i < n; ++i) {
+      txw[j * nw + i * W] = b.tx_scratch[static_cast<size_t>(j) * n + i];
+      tvw[j * nw + i * W] = b.tv_scratch[static_cast<size_t>(j) * n + i];
+    }
+  b.fprev[l] = f1.f;
+}
+
+// Lane l's event loop from origin o (f0 there) to the step end (state `end`, f1 there), `events` switches into the
+// step: finds each next crossing, switches, and completes the step (see handle_lane_step).
+template <class T>
+VS_HD void resume_lane_step(const EventLane<T>& lv, LaneState<T>& o, LaneState<T>& end, Sample<T> f0, Sample<T> f1,
+                            bool moved, int events, int m, int k, bool flip, const KernelConfig& cfg) {
+  const LaneView<T>& b = lv.b;
+  const int l = lv.l, n = lv.n;
+  for (;; ++events) {
+    T te;
+    LaneState<T> at;
+    const Crossing c = first_crossing(lv, o, f0, f1, te, at);
+    if (c == Crossing::None) break;
+    if (events == kMaxEventsPerStep || c == Crossing::Unresolved) {
+      b.status[l] = kLaneEventStorm;
+      return;
+    }
+    for (int i = 0; i < n; ++i) o.x[i] = at.x[i], o.v[i] = at.v[i];
+    o.s = at.s;
+    propagate_tangents(b, at);
+    switch_state(lv, o, m, k, cfg);
+    f0 = lv.at_origin(o);
+    f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
+    f1 = lv.evaluate(o, b.h[l], &end);
+    moved = true;
+  }
+  complete_lane_step(lv, o, end, f0, f1, moved, m, flip, cfg);
+}
+
 } // namespace detail
 
 /// Re-does lane l's step k of period m exactly when the cheap test could not rule out a crossing: finds every
@@ -397,26 +513,13 @@ template <class T>
 VS_HD void handle_lane_step(const ModalView<T>& km, const LaneView<T>& b, const PhaseView<T>& ph, int l, int m, int k,
                             bool flip, const KernelConfig& cfg) {
   using namespace detail;
-  if (b.status[l] != kLaneOk) return;
+  if (!lane_step_admissible(b, l)) return;
   const int W = b.W, n = km.n;
-  if (!std::isfinite(b.curvature[l])) { // the state has overflowed: nothing below can be trusted
-    b.status[l] = kLaneNonFinite;
-    return;
-  }
-  // The state's scale (noise / resolution) far beyond the linear response: with truncated modes and a stiff
-  // contact, the T01 / T10 cycle of repeated contacts can gain energy (issue 6 notes); the lane is no longer physical.
-  const T linear = std::sqrt(b.gs[0][l] * b.gs[0][l] + b.gc[0][l] * b.gc[0][l]) + std::abs(b.g0[0][l]);
-  const T unit = std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon());
-  if (linear > 0 && b.noise[l] > T(1e6) * unit * linear) {
-    b.status[l] = kLaneDiverged;
-    return;
-  }
   const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k), ph.sin(k + 1), ph.cos(k + 1)};
   const T* xr = b.x_read(flip) + l;
   const T* vr = b.v_read(flip) + l;
-  T* xw = b.x_write(flip) + l;
-  T* vw = b.v_write(flip) + l;
-  const T h = b.h[l];
+  const T* xw = b.x_write(flip) + l;
+  const T* vw = b.v_write(flip) + l;
   LaneState<T> o, end;
   for (int i = 0; i < n; ++i) {
     o.x[i] = xr[i * W], o.v[i] = vr[i * W];
@@ -430,41 +533,8 @@ VS_HD void handle_lane_step(const ModalView<T>& km, const LaneView<T>& b, const 
       b.tx_scratch[static_cast<size_t>(j) * n + i] = txr[j * nw + i * W];
       b.tv_scratch[static_cast<size_t>(j) * n + i] = tvr[j * nw + i * W];
     }
-  end.s = h;
-  Sample<T> f0 = lv.at_origin(o), f1 = lv.at_origin(end);
-  bool moved = false;
-  for (int events = 0;; ++events) {
-    T te;
-    LaneState<T> at;
-    const Crossing c = first_crossing(lv, o, f0, f1, b.curvature[l], te, at);
-    if (c == Crossing::None) break;
-    if (events == kMaxEventsPerStep || c == Crossing::Unresolved) {
-      b.status[l] = kLaneEventStorm;
-      return;
-    }
-    for (int i = 0; i < n; ++i) o.x[i] = at.x[i], o.v[i] = at.v[i];
-    o.s = at.s;
-    propagate_tangents(b, at);
-    switch_state(lv, o, m, k, cfg);
-    f0 = lv.at_origin(o);
-    f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
-    f1 = lv.evaluate(o, h, &end);
-    moved = true;
-  }
-  if (!std::isfinite(f1.f)) b.status[l] = kLaneNonFinite;
-  if (m >= cfg.transient && f0.d > 0 && f1.d < 0) // a turning point toward a switch that did not happen
-    b.approach[l] = std::min(b.approach[l], -turning_max(lv, o, f0, f1));
-  if (!moved) return;
-  for (int i = 0; i < n; ++i) xw[i * W] = end.x[i], vw[i * W] = end.v[i];
-  propagate_tangents(b, end);
-  T* txw = b.tx_write(flip) + l;
-  T* tvw = b.tv_write(flip) + l;
-  for (int j = 0; j < b.nt; ++j)
-    for (int i = 0; i < n; ++i) {
-      txw[j * nw + i * W] = b.tx_scratch[static_cast<size_t>(j) * n + i];
-      tvw[j * nw + i * W] = b.tv_scratch[static_cast<size_t>(j) * n + i];
-    }
-  b.fprev[l] = f1.f;
+  end.s = b.h[l];
+  resume_lane_step(lv, o, end, lv.at_origin(o), lv.at_origin(end), false, 0, m, k, flip, cfg);
 }
 
 } // namespace vs::kernel
