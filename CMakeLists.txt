@@ -27,9 +27,10 @@ target_include_directories(vibrosweep_core PUBLIC src ${CMAKE_CURRENT_SOURCE_DIR
                            ${XSIMD_INCLUDE_DIRS})
 target_link_libraries(vibrosweep_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
                       ${HDF5_C_LIBRARIES})
-# One translation unit per instruction set; kernels/run_lanes.cpp picks among them at run time.
-set_source_files_properties(kernels/arch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-set_source_files_properties(kernels/arch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+# One translation unit per instruction set; kernels/run_lanes.cpp picks among them at run time. No FMA contraction in
+# them (g++ contracts by default): their per-lane arithmetic rounds as the scalar reference does.
+set_source_files_properties(kernels/arch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
+set_source_files_properties(kernels/arch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off")
 set_source_files_properties(kernels/exp_sincos_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(kernels/exp_sincos_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
 target_compile_definitions(vibrosweep_core PUBLIC VIBROSWEEP_VERSION="${PROJECT_VERSION}")

@@ -28,6 +28,7 @@ struct KernelConfig {
   double root_tolerance = 0; ///< event-time tolerance as a fraction of the step; 0: 4 ulps of the step (full precision)
   int tangents = 0; ///< 0: none; 1: one Benettin vector (largest Lyapunov exponent); 2N: tangent matrix from identity
   int strobe = 0;   ///< stroboscopic states kept per lane: the last `strobe` period boundaries (period detection)
+  bool group_steps = true; ///< SIMD targets take event-free runs of steps in register groups (false: one by one)
 };
 
 /// Initial state of a lane at t = 0 (default: rest in S0, or S1 when c < 0): state and eta, eta' (N each, d/dt*).

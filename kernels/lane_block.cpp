@@ -159,10 +159,10 @@ template <class T> LaneView<T> LaneBlock<T>::view() {
   return v;
 }
 
-template <class T> void LaneBlock<T>::period_boundary(const KernelModel<T>& km, int m, bool flip) {
+template <class T> void LaneBlock<T>::period_boundary(const KernelModel<T>& km, int m, bool flip, bool refresh) {
   const LaneView<T> v = view();
   const ModalView<T> mv = km.view();
-  for (int l = 0; l < W; ++l) kernel::period_boundary(mv, v, l, m, flip);
+  for (int l = 0; l < W; ++l) kernel::period_boundary(mv, v, l, m, flip, refresh);
 }
 
 template struct LaneBlock<double>;

@@ -77,8 +77,8 @@ template <class T> struct LaneBlock {
   /// Raw-pointer view of every array, what the shared per-lane code operates on (invalidated by init and swaps).
   LaneView<T> view();
 
-  /// Work at the boundary before period m for every lane (kernels/lane_state.hpp).
-  void period_boundary(const KernelModel<T>& km, int m, bool flip);
+  /// Work at the boundary before period m for every lane (kernels/lane_state.hpp); refresh: the detector bound too.
+  void period_boundary(const KernelModel<T>& km, int m, bool flip, bool refresh = true);
 
   const T* x_written(bool flip) const { return flip ? xa.data() : xb.data(); } ///< state after a step
   const T* v_written(bool flip) const { return flip ? va.data() : vb.data(); }

@@ -58,8 +58,9 @@ template <class T> VS_HD void physical(const LaneView<T>& b, int l, const T* x, 
 }
 
 /// Lane l's work at the boundary before period m (m = periods: the end): Lyapunov renormalization of the period
-/// that ended, stroboscopic sample, detector bound refresh.
-template <class T> VS_HD void period_boundary(const ModalView<T>& km, const LaneView<T>& b, int l, int m, bool flip) {
+/// that ended, stroboscopic sample, detector bound refresh (unless the caller does it for the block: refresh false).
+template <class T>
+VS_HD void period_boundary(const ModalView<T>& km, const LaneView<T>& b, int l, int m, bool flip, bool refresh = true) {
   const int n = b.n, W = b.W;
   const T* x = b.x_read(flip);
   const T* v = b.v_read(flip);
@@ -88,7 +89,7 @@ template <class T> VS_HD void period_boundary(const ModalView<T>& km, const Lane
     for (int i = 0; i < n; ++i) dst[i] = eta[i], dst[n + i] = etad[i];
     b.strobe_ring_state[static_cast<size_t>(l) * b.strobe + k] = b.state[l];
   }
-  if (m < b.periods) refresh_bound(km, b, l, x + l, v + l, W);
+  if (refresh && m < b.periods) refresh_bound(km, b, l, x + l, v + l, W);
 }
 
 } // namespace vs::kernel
