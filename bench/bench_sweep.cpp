@@ -56,6 +56,40 @@ void BM_Sweep(benchmark::State& state) {
   state.SetLabel(target_name(target) + (precision == Precision::Double ? " double" : " float"));
 }
 
+// The propagate-and-detect loop alone: the BM_Sweep workload (args as there) with a clearance of 1 m, which no lane
+// reaches, so the run is the vector loop and its per-period detector refresh (no event work). Counters as BM_Sweep;
+// an error if any lane switched.
+void BM_Loop(benchmark::State& state) {
+  const auto target = static_cast<Target>(state.range(0));
+  const Precision precision = state.range(1) == 0 ? Precision::Double : Precision::Float;
+  const int threads = static_cast<int>(state.range(2)), modes = static_cast<int>(state.range(3));
+  const int lane_count = static_cast<int>(state.range(4)), periods = static_cast<int>(state.range(5));
+  const ModalModel& model = paper_model(modes);
+  std::vector<LaneSpec> lanes = paper_lanes(model, lane_count);
+  for (LaneSpec& l : lanes) l.c = 1.0;
+  SweepSpec spec;
+  spec.kernel = sweep_config(periods);
+  spec.precision = precision;
+  spec.target = target;
+  spec.threads = threads;
+  const std::atomic<bool> stop{false};
+  SweepResult r;
+  for (auto _ : state) {
+    r = run_sweep(model, lanes, spec, stop, nullptr);
+    benchmark::DoNotOptimize(r.lanes.switches.data());
+  }
+  for (size_t l = 0; l < lanes.size(); ++l)
+    if (r.lanes.switches[l] != 0 || r.lanes.status[l] != kLaneOk) state.SkipWithError("a lane left the free loop");
+  const double n = static_cast<double>(state.iterations());
+  const double lane_periods = static_cast<double>(lane_count) * periods;
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(lane_periods));
+  state.counters["lane_periods"] = benchmark::Counter(n * lane_periods, benchmark::Counter::kIsRate);
+  state.counters["gflops"] = benchmark::Counter(
+      n * lane_periods * spec.kernel.steps_per_period * flops_per_lane_step(modes) * 1e-9, benchmark::Counter::kIsRate);
+  state.counters["batch_width"] = batch_width(target, precision);
+  state.SetLabel(target_name(target) + (precision == Precision::Double ? " double" : " float"));
+}
+
 // Registers every (target, precision) x threads x modes x lanes case up to 4096 lanes (one family per target,
 // precision and thread count, all named BM_Sweep), and the SIMD sweeps of 16384 and 65536 lanes at N = 2 on 2 threads
 // over 2 periods: at that size even 2 periods from rest take a second or more, and they measure mostly the start.
@@ -75,6 +109,12 @@ const bool registered = [] {
         for (int64_t lanes : {16384, 65536}) b->Args({kind[0], kind[1], threads, 2, lanes, 2});
       b->UseRealTime()->Unit(benchmark::kMillisecond);
     }
+  // The loop alone: 4096 lanes, N = 8, 200 periods (about as long as one BM_Sweep case), every kind on 1 and 2 threads.
+  auto* loop = benchmark::RegisterBenchmark("BM_Loop", BM_Loop);
+  loop->ArgNames({"target", "prec", "threads", "modes", "lanes", "periods"});
+  for (const auto& kind : kinds)
+    for (int64_t threads : {1, 2}) loop->Args({kind[0], kind[1], threads, 8, 4096, 200});
+  loop->UseRealTime()->Unit(benchmark::kMillisecond);
   return true;
 }();
 
