@@ -165,18 +165,21 @@ template <class T, class Arch> void refresh_bound_batch(const ModalView<T>& km, 
   const B xi = xsimd::select(in1, V::load(b.xi[1]), V::load(b.xi[0]));
   const B gs = V::load(b.gs_cur), gc = V::load(b.gc_cur), forcing = xsimd::sqrt(gs * gs + gc * gc);
   const B one(T(1)), two(T(2));
-  B curvature(T(0)), scale = forcing + xsimd::abs(V::load(b.g0_cur));
+  const B four(T(4));
+  B curvature(T(0)), jerk(T(0)), scale = forcing + xsimd::abs(V::load(b.g0_cur));
   for (int i = 0; i < b.n; ++i) {
     const size_t at = static_cast<size_t>(i) * W;
     const B w = xsimd::select(in1, B(km.w(1, i)), B(km.w(0, i))), psi = xsimd::abs(V::load(b.psi_cur + at));
     const B xv = V::load(x + at), vv = V::load(v + at);
     const B r = xsimd::sqrt(vv * vv + w * w * xv * xv);
     curvature += psi * w * (one + two * xi) * r;
+    jerk += psi * w * w * (one + two * xi + four * xi * xi) * r;
     scale += psi * r / w;
   }
   const B om = V::load(b.omega), h = V::load(b.h);
   curvature = curvature + om * om * forcing;
   V::store(b.curvature, curvature);
+  V::store(b.jerk, jerk + om * om * om * forcing);
   V::store(b.margin, B(static_cast<T>(b.safety)) * curvature * h * h / B(T(8)));
   V::store(b.noise, B(std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon())) * scale);
 }

@@ -26,7 +26,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
     for (auto* a : {&gs[s], &gc[s], &g0[s], &xi[s]}) a->assign(W, T(0));
   }
   approach.assign(W, std::numeric_limits<T>::infinity());
-  for (auto* a : {&gs_cur, &gc_cur, &g0_cur, &sigma_cur, &margin, &fprev, &curvature, &noise, &omega, &h, &sin_in, &cos_in,
+  for (auto* a : {&gs_cur, &gc_cur, &g0_cur, &sigma_cur, &margin, &fprev, &curvature, &jerk, &noise, &omega, &h, &sin_in, &cos_in,
                   &q_in})
     a->assign(W, T(0));
   h_exact.assign(W, 0);
@@ -146,6 +146,7 @@ template <class T> LaneView<T> LaneBlock<T>::view() {
   v.tx_scratch = tx_scratch.data(), v.tv_scratch = tv_scratch.data();
   v.gs_cur = gs_cur.data(), v.gc_cur = gc_cur.data(), v.g0_cur = g0_cur.data(), v.sigma_cur = sigma_cur.data();
   v.margin = margin.data(), v.fprev = fprev.data(), v.curvature = curvature.data(), v.noise = noise.data();
+  v.jerk = jerk.data();
   v.approach = approach.data();
   v.omega = omega.data(), v.h = h.data(), v.h_exact = h_exact.data();
   v.state = state.data(), v.status = status.data(), v.count = count.data(), v.switches = switches.data();

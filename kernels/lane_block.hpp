@@ -38,7 +38,7 @@ template <class T> struct LaneBlock {
   aligned_vector<T> txa, tva, txb, tvb;
   std::vector<T> tx_scratch, tv_scratch;
   // Per lane, current state: gap = psi.x + gs sin + gc cos + g0; f = sigma g must stay < 0.
-  aligned_vector<T> gs_cur, gc_cur, g0_cur, sigma_cur, margin, fprev, curvature;
+  aligned_vector<T> gs_cur, gc_cur, g0_cur, sigma_cur, margin, fprev, curvature, jerk;
   aligned_vector<T> noise; ///< rounding level of f: crossings by less than this are not events
   aligned_vector<T> approach; ///< smallest |g| at a turning point without a switch, over the record (grazing)
   // Per lane, per state.

@@ -133,6 +133,29 @@ template <class T> VS_HD bool excluded(const Sample<T>& a, const Sample<T>& b, T
   return reach(a.f, a.d) + reach(b.f, -b.d) > b.s - a.s;
 }
 
+// Largest value of c0 + c1 t + c2 t^2 + c3 t^3 (c3 >= 0) over t in [0, len]: at an end or at the local maximum.
+template <class T> VS_HD T cubic_max(T c0, T c1, T c2, T c3, T len) {
+  auto p = [=](T t) { return c0 + t * (c1 + t * (c2 + t * c3)); };
+  T best = std::max(c0, p(len));
+  T t = -1; // the local maximum: the smaller root of c1 + 2 c2 t + 3 c3 t^2 (computed without cancellation)
+  if (c3 > 0) {
+    const T disc = c2 * c2 - 3 * c3 * c1;
+    if (disc > 0) t = c2 < 0 ? c1 / (std::sqrt(disc) - c2) : -(c2 + std::sqrt(disc)) / (3 * c3);
+  } else if (c2 < 0) {
+    t = -c1 / (2 * c2);
+  }
+  if (t > 0 && t < len) best = std::max(best, p(t));
+  return best;
+}
+
+// No crossing of f = noise inside [a, b] by the cubic Taylor bounds from both ends, each over half the interval:
+// f(a + t) <= f_a + d_a t + dd_a t^2 / 2 + J t^3 / 6 and f(b - t) <= f_b - d_b t + dd_b t^2 / 2 + J t^3 / 6, with
+// |f'''| <= J. Tighter than `excluded` on short intervals and near a turning point (a graze), where f'' is known.
+template <class T> VS_HD bool excluded_cubic(const Sample<T>& a, const Sample<T>& b, T J, T noise) {
+  const T half = (b.s - a.s) / 2;
+  return cubic_max(a.f - noise, a.d, a.dd / 2, J / 6, half) < 0 && cubic_max(b.f - noise, -b.d, b.dd / 2, J / 6, half) < 0;
+}
+
 // Root in (a, b) of the quintic Hermite interpolant of f (from f, f', f'' at both ends; no evaluation of f):
 // Newton on the quintic, safeguarded by bisection of the bracket [0, 1] of u (f(a) <= 0 < f(b)).
 template <class T> VS_HD T hermite_root(const Sample<T>& a, const Sample<T>& b) {
@@ -229,24 +252,27 @@ enum class Interval { Clear, Root, Split };
 
 // Interval [u, w] of the crossing search: Clear (no crossing above the resolution `noise`), Root (a single upward
 // crossing to locate), or Split (undecided: bisect). `last`: no room to split, so decide.
-template <class T> VS_HD Interval classify_interval(const Sample<T>& u, const Sample<T>& w, T M, T noise, T min_width, bool last) {
+template <class T>
+VS_HD Interval classify_interval(const Sample<T>& u, const Sample<T>& w, T M, T J, T noise, T min_width, bool last) {
   const T len = w.s - u.s;
   if (len <= 0) return Interval::Clear;
   if (w.f > noise) {
     const bool monotone = u.d > 0 && w.d > 0 && u.d + w.d > M * len;
     return monotone || len <= min_width || last ? Interval::Root : Interval::Split;
   }
-  return excluded(u, w, M, noise) || len <= min_width || last ? Interval::Clear : Interval::Split;
+  return excluded(u, w, M, noise) || excluded_cubic(u, w, J, noise) || len <= min_width || last ? Interval::Clear
+                                                                                                 : Interval::Split;
 }
 
 // The crossing search's shortest interval worth splitting, root tolerance and curvature bound for lane l.
 template <class T> struct SearchLimits {
-  T min_width, tol, M;
+  T min_width, tol, M, J; ///< M, J: bounds on |f''| and |f'''|
 };
 template <class T> VS_HD SearchLimits<T> search_limits(const LaneView<T>& b, int l) {
   const T h = b.h[l];
   const T tol = b.root_tolerance > 0 ? h * static_cast<T>(b.root_tolerance) : h * 4 * std::numeric_limits<T>::epsilon();
-  return {h * 64 * std::numeric_limits<T>::epsilon(), tol, std::max(b.curvature[l], std::numeric_limits<T>::min())};
+  return {h * 64 * std::numeric_limits<T>::epsilon(), tol, std::max(b.curvature[l], std::numeric_limits<T>::min()),
+          b.jerk[l]};
 }
 
 /// Outcome of the crossing search over one interval.
@@ -265,7 +291,7 @@ VS_HD Crossing first_crossing(const EventLane<T>& lv, const LaneState<T>& o, Sam
   while (sp > 0) {
     --sp;
     const Sample<T> u = stack[sp][0], w = stack[sp][1];
-    const Interval c = classify_interval(u, w, lim.M, noise, lim.min_width, sp + 2 > kStackDepth);
+    const Interval c = classify_interval(u, w, lim.M, lim.J, noise, lim.min_width, sp + 2 > kStackDepth);
     if (c == Interval::Clear) continue; // no crossing, or a graze below the resolution of T
     if (c == Interval::Root) {
       event = locate_root(lv, o, u, w, lim.tol, at);

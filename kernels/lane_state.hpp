@@ -12,22 +12,26 @@
 
 namespace vs::kernel {
 
-/// Recomputes lane l's detector data from its state x, v (mode 0, then every stride): the rigorous bound on |g''|
-/// for all later times of the segment, sum |psi| w (1 + 2 xi) r + Omega^2 |forcing of g| with r = sqrt(x'^2 + w^2 x^2)
-/// (the free damped oscillator's energy never grows), the margin it gives the batch test, and the rounding level of
-/// f from the gap's scale sum |psi| r / w + |forcing| + |g0| (one square root per mode serves both).
+/// Recomputes lane l's detector data from its state x, v (mode 0, then every stride): the rigorous bounds on |g''|
+/// and |g'''| for all later times of the segment, sum |psi| w (1 + 2 xi) r + Omega^2 |forcing of g| and
+/// sum |psi| w^2 (1 + 2 xi + 4 xi^2) r + Omega^3 |forcing| with r = sqrt(x'^2 + w^2 x^2) (the free damped
+/// oscillator's energy never grows), the margin the first gives the batch test, and the rounding level of f from the
+/// gap's scale sum |psi| r / w + |forcing| + |g0| (one square root per mode serves all three).
 template <class T>
 VS_HD void refresh_bound(const ModalView<T>& km, const LaneView<T>& b, int l, const T* x, const T* v, int stride) {
   const int s = b.state[l];
   const T xi = b.xi[s][l], forcing = std::sqrt(b.gs[s][l] * b.gs[s][l] + b.gc[s][l] * b.gc[s][l]);
-  T curvature = 0, scale = forcing + std::abs(b.g0[s][l]);
+  T curvature = 0, jerk = 0, scale = forcing + std::abs(b.g0[s][l]);
   for (int i = 0; i < b.n; ++i) {
     const T w = km.w(s, i), xv = x[i * stride], vv = v[i * stride], psi = std::abs(km.psi(s, i));
     const T r = std::sqrt(vv * vv + w * w * xv * xv);
     curvature += psi * w * (1 + 2 * xi) * r;
+    jerk += psi * w * w * (1 + 2 * xi + 4 * xi * xi) * r;
     scale += psi * r / w;
   }
-  b.curvature[l] = curvature + b.omega[l] * b.omega[l] * forcing;
+  const T om = b.omega[l];
+  b.curvature[l] = curvature + om * om * forcing;
+  b.jerk[l] = jerk + om * om * om * forcing;
   b.margin[l] = static_cast<T>(b.safety) * b.curvature[l] * b.h[l] * b.h[l] / 8;
   b.noise[l] = std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon()) * scale;
 }

@@ -50,6 +50,7 @@ template <class T> struct LaneView {
   T *tx_scratch = nullptr, *tv_scratch = nullptr;                ///< [j][mode] of the lane being handled
   T *gs_cur = nullptr, *gc_cur = nullptr, *g0_cur = nullptr, *sigma_cur = nullptr;
   T *margin = nullptr, *fprev = nullptr, *curvature = nullptr, *noise = nullptr, *approach = nullptr;
+  T* jerk = nullptr; ///< bound on |f'''| for the rest of the segment (curvature: on |f''|)
   const T *gs[2] = {}, *gc[2] = {}, *g0[2] = {}, *xi[2] = {};
   const T *omega = nullptr, *h = nullptr;
   const double* h_exact = nullptr;

@@ -100,7 +100,8 @@ double device_run(const LaneView<T>& host, const ModalView<T>& km, const PhaseVi
   }
   for (auto [dst, src] : {std::pair{&d.gs_cur, host.gs_cur}, {&d.gc_cur, host.gc_cur}, {&d.g0_cur, host.g0_cur},
                           {&d.sigma_cur, host.sigma_cur}, {&d.margin, host.margin}, {&d.fprev, host.fprev},
-                          {&d.curvature, host.curvature}, {&d.noise, host.noise}, {&d.approach, host.approach},
+                          {&d.curvature, host.curvature}, {&d.jerk, host.jerk}, {&d.noise, host.noise},
+                          {&d.approach, host.approach},
                           {&d.sin_in, host.sin_in}, {&d.cos_in, host.cos_in}, {&d.q_in, host.q_in}})
     *dst = a.put(src, w);
   d.omega = a.put(host.omega, w), d.h = a.put(host.h, w), d.h_exact = a.put(host.h_exact, w);

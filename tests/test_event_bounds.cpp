@@ -1,0 +1,95 @@
+// The event detector's exclusion bounds (kernels/lane_event_code.hpp, kernels/lane_state.hpp): cubic_max against
+// dense sampling of the polynomial, and the per-lane bounds on |f''| and |f'''| (curvature, jerk) against the exact
+// free trajectory of paper-model lanes, sampled densely over several steps.
+#include "kernels/kernel_model.hpp"
+#include "kernels/lane_block.hpp"
+#include "kernels/lane_event_code.hpp"
+#include "kernels/lane_events.hpp"
+#include "model/modes.hpp"
+#include "model/params.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace vs::test {
+namespace {
+
+// Largest of p over 20001 evenly spaced points of [0, len].
+double sampled_max(double c0, double c1, double c2, double c3, double len) {
+  double best = -INFINITY;
+  for (int k = 0; k <= 20000; ++k) {
+    const double t = len * k / 20000;
+    best = std::max(best, c0 + t * (c1 + t * (c2 + t * c3)));
+  }
+  return best;
+}
+
+TEST(EventBounds, CubicMaxIsTheMaximumOverTheInterval) {
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double c0 = u(rng), c1 = u(rng) * 10, c3 = trial % 5 == 0 ? 0.0 : std::abs(u(rng)) * 100;
+    // Every fourth: a turning point close to t = 0 with a large c2 (the cancellation-prone root).
+    const double c2 = trial % 4 == 0 ? -1e4 * std::abs(u(rng)) : u(rng) * 30, len = 0.05 + std::abs(u(rng));
+    const double got = kernel::detail::cubic_max(c0, c1, c2, c3, len);
+    const double ref = sampled_max(c0, c1, c2, c3, len);
+    const double scale = std::abs(c0) + std::abs(c1) * len + std::abs(c2) * len * len + c3 * len * len * len;
+    EXPECT_GE(got, ref - 1e-13 * scale) << trial; // never below the true maximum
+    // Above it at most by what the sampling can miss near a maximum: |p''| (len / 20000)^2 / 8.
+    EXPECT_LE(got, ref + (2 * std::abs(c2) + 6 * c3 * len) * (len / 2e4) * (len / 2e4) + 1e-13 * scale) << trial;
+  }
+}
+
+// Lanes of the paper model at rest (S0) and, for c < 0, preloaded (S1): the bounds from refresh_bound hold along the
+// exact free trajectory over 3 steps, sampled at 3000 points: |f''| <= curvature, |f'''| <= jerk.
+TEST(EventBounds, CurvatureAndJerkBoundTheExactTrajectory) {
+  const ModalModel model = solve_modes(paper2007()).modal();
+  const kernel::KernelModel<double> km = kernel::make_kernel_model<double>(model);
+  const kernel::PhaseTable<double> ph(32);
+  KernelConfig cfg;
+  std::vector<LaneSpec> lanes;
+  for (double om : {0.6, 1.3, 2.2, 3.4}) lanes.push_back(LaneSpec{.omega_star = om});
+  lanes.push_back(LaneSpec{.omega_star = 1.7, .c = -1e-5});
+  const int W = static_cast<int>(lanes.size());
+  kernel::LaneBlock<double> b;
+  b.init(km, lanes.data(), nullptr, W, W, cfg);
+  const kernel::LaneView<double> v = b.view();
+  const kernel::ModalView<double> mv = km.view();
+  int checked = 0;
+  for (int l = 0; l < W; ++l) {
+    const int s = b.state[l];
+    EXPECT_EQ(s, l == W - 1 ? 1 : 0);
+    const kernel::detail::EventLane<double> lv{mv, v, l, W, km.n, ph.sin[0], ph.cos[0], ph.sin[1], ph.cos[1]};
+    kernel::detail::LaneState<double> o, at;
+    for (int i = 0; i < km.n; ++i) o.x[i] = b.xa[i * W + l], o.v[i] = b.va[i * W + l];
+    o.s = 0;
+    double max_dd = 0, max_ddd = 0;
+    for (int k = 1; k <= 3000; ++k) {
+      const double t = 3 * b.h[l] * k / 3000;
+      const auto p = lv.evaluate(o, t, &at);
+      double sp, cp;
+      lv.phase(t, sp, cp);
+      const double om = b.omega[l], z = b.xi[s][l];
+      double ddd = -om * om * om * (b.gs[s][l] * cp - b.gc[s][l] * sp); // the forcing's third derivative
+      for (int i = 0; i < km.n; ++i) {
+        const double w = km.w[s][i], a = -2 * z * w * at.v[i] - w * w * at.x[i];
+        ddd += km.psi[s][i] * (-2 * z * w * a - w * w * at.v[i]);
+      }
+      max_dd = std::max(max_dd, std::abs(p.dd));
+      max_ddd = std::max(max_ddd, std::abs(ddd));
+    }
+    EXPECT_LE(max_dd, b.curvature[l]) << "lane " << l;
+    EXPECT_LE(max_ddd, b.jerk[l]) << "lane " << l;
+    // Not vacuous: the bounds are within a small factor of what the trajectory reaches.
+    EXPECT_GT(max_dd, 0.05 * b.curvature[l]) << "lane " << l;
+    EXPECT_GT(max_ddd, 0.01 * b.jerk[l]) << "lane " << l;
+    ++checked;
+  }
+  EXPECT_EQ(checked, W);
+}
+
+} // namespace
+} // namespace vs::test
