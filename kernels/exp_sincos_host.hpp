@@ -9,6 +9,13 @@
 
 namespace vs::kernel {
 
+// GCC 12 warns about the deliberately undefined pass-through operand of its own AVX-512 rounding intrinsics
+// (_mm512_undefined_pd), which xsimd's exp and sincos use.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 /// exp and sincos of n entries in double batches of instruction set Arch, rounded to T; entries up to the next whole
 /// batch are computed too and ignored (the arrays hold kModeSlots). Reference: xsimd's exp and sincos, 1-2 ulp.
 template <class T, class Arch> inline void exp_sincos_batch(T* decay, T* angle, int n, T* e, T* s, T* c) {
@@ -27,6 +34,9 @@ template <class T, class Arch> inline void exp_sincos_batch(T* decay, T* angle, 
       e[i + k] = static_cast<T>(eo[k]), s[i + k] = static_cast<T>(so[k]), c[i + k] = static_cast<T>(co[k]);
   }
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 template <class T> inline void exp_sincos_host(T* decay, T* angle, int n, T* e, T* s, T* c) {
   if constexpr (sizeof(T) > sizeof(double)) { // the long double reference: libm at full precision
