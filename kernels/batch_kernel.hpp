@@ -2,8 +2,10 @@
 // Included only by the per-architecture translation units (kernels/arch_*.cpp), the scalar reference and traces.
 #pragma once
 
+#include "kernels/batch_events.hpp"
 #include "kernels/lane_events.hpp"
 #include "kernels/lane_loop.hpp"
+#include "kernels/refresh_bound_batch.hpp"
 
 #include <xsimd/xsimd.hpp>
 
@@ -33,7 +35,11 @@ struct NoObserver {
   template <class Block> void after_step(const Block&, int, int, bool) {}
 };
 
-/// One step of the block's W = Vec::width lanes in SIMD batches; lanes that fail the batch test go to handle_step.
+/// Fewest flagged lanes of a block worth the batch event handler (each of its passes costs all W lanes).
+inline constexpr int kBatchEventMinLanes = 2;
+
+/// One step of the block's W = Vec::width lanes in SIMD batches; lanes that fail the batch test go together to the
+/// batch event handler, or one by one to handle_step (tangents, switch hook, cfg.batch_events off, a single lane).
 /// Tangents: whether the block carries tangent vectors (b.nt > 0); without, the mode loop keeps its pointers in
 /// registers. Returns whether any lane was flagged.
 template <class T, class Arch, bool Tangents>
@@ -86,8 +92,15 @@ bool step_batch(const ModalView<T>& mv, const LaneView<T>& b, const PhaseView<T>
     V::store(f_start, fp);
     V::store(f_end, f);
     V::store(margin, mg);
+    bool flagged[W];
+    int count = 0;
+    for (int l = 0; l < W; ++l) count += flagged[l] = !(std::max(f_start[l], f_end[l]) + margin[l] < 0);
+    if (!Tangents && count >= kBatchEventMinLanes && cfg.batch_events && !b.on_switch) {
+      handle_batch_step<T, Arch>(mv, b, pv, flagged, m, k, flip, cfg);
+      return true;
+    }
     for (int l = 0; l < W; ++l)
-      if (!(std::max(f_start[l], f_end[l]) + margin[l] < 0)) handle_step(mv, b, pv, l, m, k, flip, cfg);
+      if (flagged[l]) handle_step(mv, b, pv, l, m, k, flip, cfg);
     return true;
   }
   return false;
@@ -146,46 +159,6 @@ bool group_batch(const LaneView<T>& b, const PhaseView<T>& pv, int k0, bool flip
   V::store(b.fprev, fp);
   return true;
 }
-
-// GCC 12 warns about the deliberately undefined pass-through operand of its own AVX-512 sqrt intrinsic.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-/// refresh_bound (kernels/lane_state.hpp) of all W lanes at once from the state x, v ([mode][lane]); the same
-/// arithmetic in the same order, so bit-identical to it lane by lane.
-template <class T, class Arch> void refresh_bound_batch(const ModalView<T>& km, const LaneView<T>& b, const T* x, const T* v) {
-  using V = Vec<T, Arch>;
-  using B = typename V::type;
-  constexpr int W = V::width;
-  alignas(64) T st[W];
-  for (int l = 0; l < W; ++l) st[l] = static_cast<T>(b.state[l]);
-  const auto in1 = V::load(st) > B(T(0.5));
-  const B xi = xsimd::select(in1, V::load(b.xi[1]), V::load(b.xi[0]));
-  const B gs = V::load(b.gs_cur), gc = V::load(b.gc_cur), forcing = xsimd::sqrt(gs * gs + gc * gc);
-  const B one(T(1)), two(T(2));
-  const B four(T(4));
-  B curvature(T(0)), jerk(T(0)), scale = forcing + xsimd::abs(V::load(b.g0_cur));
-  for (int i = 0; i < b.n; ++i) {
-    const size_t at = static_cast<size_t>(i) * W;
-    const B w = xsimd::select(in1, B(km.w(1, i)), B(km.w(0, i))), psi = xsimd::abs(V::load(b.psi_cur + at));
-    const B xv = V::load(x + at), vv = V::load(v + at);
-    const B r = xsimd::sqrt(vv * vv + w * w * xv * xv);
-    curvature += psi * w * (one + two * xi) * r;
-    jerk += psi * w * w * (one + two * xi + four * xi * xi) * r;
-    scale += psi * r / w;
-  }
-  const B om = V::load(b.omega), h = V::load(b.h);
-  curvature = curvature + om * om * forcing;
-  V::store(b.curvature, curvature);
-  V::store(b.jerk, jerk + om * om * om * forcing);
-  V::store(b.margin, B(static_cast<T>(b.safety)) * curvature * h * h / B(T(8)));
-  V::store(b.noise, B(std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon())) * scale);
-}
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 /// Runs every step of every period for the block's lanes: a closed-form propagator step x <- Phi(h) x per mode and
 /// state, the gap at the step end, and a cheap test that no crossing is possible (f at both ends plus the curvature

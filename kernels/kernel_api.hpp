@@ -29,6 +29,7 @@ struct KernelConfig {
   int tangents = 0; ///< 0: none; 1: one Benettin vector (largest Lyapunov exponent); 2N: tangent matrix from identity
   int strobe = 0;   ///< stroboscopic states kept per lane: the last `strobe` period boundaries (period detection)
   bool group_steps = true; ///< SIMD targets take event-free runs of steps in register groups (false: one by one)
+  bool batch_events = true; ///< SIMD blocks handle their flagged lanes in lock step (false: one at a time)
 };
 
 /// Initial state of a lane at t = 0 (default: rest in S0, or S1 when c < 0): state and eta, eta' (N each, d/dt*).

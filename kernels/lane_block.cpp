@@ -1,5 +1,6 @@
 #include "kernels/lane_block.hpp"
 
+#include "kernels/batch_events.hpp"
 #include "kernels/lane_state.hpp"
 
 #include "model/params.hpp"
@@ -52,6 +53,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   lyap_blocks.assign(static_cast<size_t>(kLyapunovBlocks) * W, 0.0);
   strobe_ring.assign(static_cast<size_t>(W) * strobe * 2 * n, 0.0);
   strobe_ring_state.assign(static_cast<size_t>(W) * strobe, 0);
+  event_scratch.assign(BatchEventBuffers<T>::size(n, W), T(0));
 
   const LaneView<T> bv = view();
   const ModalView<T> mv = km.view();
@@ -156,6 +158,7 @@ template <class T> LaneView<T> LaneBlock<T>::view() {
   v.periods = periods, v.transient = transient, v.record = record, v.strobe = strobe;
   v.lyap_blocks = lyap_blocks.data(), v.strobe_ring = strobe_ring.data(), v.strobe_ring_state = strobe_ring_state.data();
   v.on_switch = on_switch, v.switch_ctx = switch_ctx, v.exp_sincos = exp_sincos;
+  v.event_scratch = event_scratch.data();
   v.safety = safety, v.resolution = resolution, v.root_tolerance = root_tolerance;
   return v;
 }

@@ -329,6 +329,40 @@ template <class T> VS_HD T contact_q(const EventLane<T>& lv, const LaneState<T>&
   return q;
 }
 
+// The release of lane l at time tau (excitation phase sp, cp), q_out = contact_q there: records the contact that
+// began at tau_in (start, impulse, duration) if it began in the record.
+template <class T>
+VS_HD void close_contact(const EventLane<T>& lv, T q_out, double tau, T sp, T cp, const KernelConfig& cfg) {
+  const LaneView<T>& b = lv.b;
+  const int l = lv.l;
+  const T om = b.omega[l];
+  const double dur = tau - b.tau_in[l];
+  const double integral = -static_cast<double>(q_out - b.q_in[l]) +
+                          static_cast<double>(b.gs[1][l] * (b.cos_in[l] - cp) / om) +
+                          static_cast<double>(b.gc[1][l] * (sp - b.sin_in[l]) / om) +
+                          static_cast<double>(b.g0[1][l]) * dur;
+  if (b.period_in[l] >= cfg.transient) {
+    if (b.count[l] < b.capacity)
+      b.impacts[static_cast<size_t>(l) * b.capacity + b.count[l]++] = {b.tau_in[l], -lv.km.impulse_scale * integral, dur};
+    else
+      b.status[l] = kLaneImpactOverflow;
+  }
+}
+
+// The start of a contact of lane l at time tau of period m (phase sp, cp; q_in = contact_q there).
+template <class T> VS_HD void open_contact(const LaneView<T>& b, int l, T q_in, double tau, int m, T sp, T cp) {
+  b.tau_in[l] = tau;
+  b.period_in[l] = m;
+  b.sin_in[l] = sp;
+  b.cos_in[l] = cp;
+  b.q_in[l] = q_in;
+}
+
+// Event time t* of offset s into step k of period m for lane l.
+template <class T> VS_HD double event_time(const LaneView<T>& b, int l, int m, int k, T s, const KernelConfig& cfg) {
+  return (static_cast<double>(m) * cfg.steps_per_period + k) * b.h_exact[l] + static_cast<double>(s);
+}
+
 // Switches lane l at the origin's time through T01 or T10, keeping g = 0 and g' continuous; records the impact.
 // (GCC, inlining it into some callers, loses track of the mode loops filling eta, etad and acc_old.)
 #if defined(__GNUC__) && !defined(__CUDACC__)
@@ -343,21 +377,8 @@ VS_HD void switch_state(const EventLane<T>& lv, LaneState<T>& o, int m, int k, c
   const T om = b.omega[l];
   T sp, cp;
   lv.phase(o.s, sp, cp);
-  const double tau = (static_cast<double>(m) * cfg.steps_per_period + k) * b.h_exact[l] + static_cast<double>(o.s);
-  if (from == 1) { // release: close the open contact
-    const T q_out = contact_q(lv, o);
-    const double dur = tau - b.tau_in[l];
-    const double integral = -static_cast<double>(q_out - b.q_in[l]) +
-                            static_cast<double>(b.gs[1][l] * (b.cos_in[l] - cp) / om) +
-                            static_cast<double>(b.gc[1][l] * (sp - b.sin_in[l]) / om) +
-                            static_cast<double>(b.g0[1][l]) * dur;
-    if (b.period_in[l] >= cfg.transient) {
-      if (b.count[l] < b.capacity)
-        b.impacts[static_cast<size_t>(l) * b.capacity + b.count[l]++] = {b.tau_in[l], -km.impulse_scale * integral, dur};
-      else
-        b.status[l] = kLaneImpactOverflow;
-    }
-  }
+  const double tau = event_time(b, l, m, k, o.s, cfg);
+  if (from == 1) close_contact(lv, contact_q(lv, o), tau, sp, cp, cfg); // release: close the open contact
   T eta[kMaxModes], etad[kMaxModes], gd_old = 0;
   for (int i = 0; i < n; ++i) {
     const size_t at = static_cast<size_t>(i) * W + l;
@@ -424,13 +445,7 @@ VS_HD void switch_state(const EventLane<T>& lv, LaneState<T>& o, int m, int k, c
 #ifndef __CUDA_ARCH__
   if (b.on_switch) b.on_switch(b.switch_ctx, tau, to);
 #endif
-  if (to == 1) { // contact begins
-    b.tau_in[l] = tau;
-    b.period_in[l] = m;
-    b.sin_in[l] = sp;
-    b.cos_in[l] = cp;
-    b.q_in[l] = contact_q(lv, o);
-  }
+  if (to == 1) open_contact(b, l, contact_q(lv, o), tau, m, sp, cp); // contact begins
 }
 #if defined(__GNUC__) && !defined(__CUDACC__)
 #pragma GCC diagnostic pop

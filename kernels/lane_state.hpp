@@ -37,8 +37,10 @@ VS_HD void refresh_bound(const ModalView<T>& km, const LaneView<T>& b, int l, co
 }
 
 /// Makes state s the current state of lane l (copies its tables); x, v: the lane's mode 0, then every stride.
+/// refresh: the detector bounds too (false: the caller refreshes them).
 template <class T>
-VS_HD void enter_state(const ModalView<T>& km, const LaneView<T>& b, int l, int s, const T* x, const T* v, int stride) {
+VS_HD void enter_state(const ModalView<T>& km, const LaneView<T>& b, int l, int s, const T* x, const T* v, int stride,
+                       bool refresh = true) {
   const int n = b.n, W = b.W;
   b.state[l] = s;
   for (int e = 0; e < 4; ++e)
@@ -48,7 +50,7 @@ VS_HD void enter_state(const ModalView<T>& km, const LaneView<T>& b, int l, int 
   b.gc_cur[l] = b.gc[s][l];
   b.g0_cur[l] = b.g0[s][l];
   b.sigma_cur[l] = s == 0 ? T(-1) : T(1);
-  refresh_bound(km, b, l, x, v, stride);
+  if (refresh) refresh_bound(km, b, l, x, v, stride);
 }
 
 /// eta and eta' of lane l at the excitation phase (sin, cos) from its homogeneous state x, v (mode 0, stride W).

@@ -1,0 +1,355 @@
+// The event handler of one SIMD block's flagged lanes in lock step: f at the step ends, the exact evaluations of the
+// root search and of the step end, and the T-map switch run in SIMD across the lanes (one lane per slot); the
+// decisions (interval classification, Hermite start, Halley step) and the bookkeeping stay per lane, in the shared
+// per-lane code. Reference: handle_lane_step on each lane, bit for bit (the same operations in the same order).
+#pragma once
+
+#include "kernels/exp_sincos_host.hpp"
+#include "kernels/lane_event_code.hpp"
+#include "kernels/refresh_bound_batch.hpp"
+
+#include <xsimd/xsimd.hpp>
+
+#include <cstdint>
+
+namespace vs::kernel {
+
+/// Scratch of the batch event handler for n modes and W lanes, carved from LaneView::event_scratch.
+template <class T> struct BatchEventBuffers {
+  T *ox, *ov; ///< [mode][lane] each lane's origin: the step start or its last switch
+  T *ex, *ev; ///< [mode][lane] each lane's step-end state
+  T *ax, *av; ///< [mode][lane] the state at the last evaluation
+  T *rx, *rv; ///< [mode][lane] the state at each lane's root
+  T *decay, *angle, *e, *sn, *cs; ///< [mode + 1][lane] exp and sincos arguments and results (slot n: the phase)
+  T *os, *t, *f, *d, *dd, *sp, *cp, *q; ///< [lane] origin offset, evaluation offset, samples, phase, contact q
+
+  /// Number of T the buffers take.
+  static size_t size(int n, int W) { return (8 * static_cast<size_t>(n) + 5 * static_cast<size_t>(n + 1) + 8) * W; }
+
+  BatchEventBuffers(T* p, int n, int W) {
+    const size_t nw = static_cast<size_t>(n) * W, n1w = nw + W;
+    for (T** a : {&ox, &ov, &ex, &ev, &ax, &av, &rx, &rv}) *a = p, p += nw;
+    for (T** a : {&decay, &angle, &e, &sn, &cs}) *a = p, p += n1w;
+    for (T** a : {&os, &t, &f, &d, &dd, &sp, &cp, &q}) *a = p, p += W;
+  }
+};
+
+namespace detail {
+
+/// Where a lane of the batch handler stands.
+enum class LanePhase : int8_t { Idle, Search, Root, Switch };
+
+/// One lane's progress through its event step in the batch handler.
+template <class T> struct LaneTask {
+  Sample<T> f0, f1, lo, hi; ///< f at the origin and at the step end; the root bracket
+  T len = 0, t = 0;         ///< initial bracket length; the next evaluation's offset
+  int it = 0, events = 0;   ///< Halley iterations; switches so far in the step
+  bool moved = false;
+  LanePhase phase = LanePhase::Idle;
+};
+
+/// SIMD arithmetic on the lanes of one block, and the selections between the two states' per-lane tables.
+template <class T, class Arch> struct LaneMath {
+  using B = xsimd::batch<T, Arch>;
+  using M = xsimd::batch_bool<T, Arch>;
+  static constexpr int W = static_cast<int>(B::size);
+  static B load(const T* p) { return B::load_aligned(p); }
+  static void store(T* p, const B& v) { v.store_aligned(p); }
+  /// The state-1 table where `in1`, the state-0 one elsewhere.
+  static B pick(const M& in1, const T* const* a, size_t at) { return xsimd::select(in1, load(a[1] + at), load(a[0] + at)); }
+  /// Lanes whose value in `v` (0 or 1 per lane) is 1.
+  static M ones(const int32_t* v) {
+    alignas(64) T s[W];
+    for (int l = 0; l < W; ++l) s[l] = static_cast<T>(v[l]);
+    return load(s) > B(T(0.5));
+  }
+};
+
+// Lane l's state in buffers [mode][lane] (offset s) as the per-lane code's LaneState.
+template <class T> VS_HD void gather_lane(const T* x, const T* v, T s, int l, int n, int W, LaneState<T>& out) {
+  for (int i = 0; i < n; ++i) out.x[i] = x[i * W + l], out.v[i] = v[i * W + l];
+  out.s = s;
+}
+
+// EventLane::finish of every lane: f, f', f'' from the modal sums and the phase (sp, cp) into z.f, z.d, z.dd.
+template <class T, class Arch>
+void finish_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, typename LaneMath<T, Arch>::B g,
+                  typename LaneMath<T, Arch>::B gd, typename LaneMath<T, Arch>::B gdd, typename LaneMath<T, Arch>::B sp,
+                  typename LaneMath<T, Arch>::B cp) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  const B gs = L::load(b.gs_cur), gc = L::load(b.gc_cur), om = L::load(b.omega), forcing = gs * sp + gc * cp;
+  const B sigma = L::load(b.sigma_cur);
+  g += forcing + L::load(b.g0_cur);
+  gd += om * (gs * cp - gc * sp);
+  gdd -= om * om * forcing;
+  L::store(z.f, sigma * g);
+  L::store(z.d, sigma * gd);
+  L::store(z.dd, sigma * gdd);
+}
+
+// EventLane::at_origin of every lane for the state (x, v) at phase (z.sp, z.cp): samples into z.f, z.d, z.dd.
+template <class T, class Arch>
+void at_origin_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* x, const T* v) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  constexpr int W = L::W;
+  const auto in1 = L::ones(b.state);
+  B g(T(0)), gd(T(0)), gdd(T(0));
+  for (int i = 0; i < b.n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W;
+    const B psi = L::load(b.psi_cur + at), xi = L::load(x + at), vi = L::load(v + at);
+    g += psi * xi;
+    gd += psi * vi;
+    gdd -= psi * (L::pick(in1, b.two_zw, at) * vi + L::pick(in1, b.w2, at) * xi);
+  }
+  finish_lanes<T, Arch>(b, z, g, gd, gdd, L::load(z.sp), L::load(z.cp));
+}
+
+// EventLane::evaluate of every lane: the state at offset z.t propagated exactly from the origin (ox, ov at z.os)
+// into (ax, av), f and its derivatives there into z.f, z.d, z.dd (phase at the step start: sk, ck).
+template <class T, class Arch> void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, T sk, T ck) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  constexpr int W = L::W;
+  const int n = b.n;
+  const auto in1 = L::ones(b.state);
+  const B t = L::load(z.t), dt = t - L::load(z.os);
+  for (int i = 0; i < n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W;
+    L::store(z.decay + at, -L::pick(in1, b.zw, at) * dt);
+    L::store(z.angle + at, L::pick(in1, b.wd, at) * dt);
+  }
+  const size_t ph = static_cast<size_t>(n) * W;
+  L::store(z.decay + ph, B(T(0)));
+  L::store(z.angle + ph, L::load(b.omega) * t);
+  if (b.exp_sincos) // as EventLane::evaluate: the target's exp and sincos, or the SSE2 reference
+    b.exp_sincos(z.decay, z.angle, (n + 1) * W, z.e, z.sn, z.cs);
+  else
+    exp_sincos_host(z.decay, z.angle, (n + 1) * W, z.e, z.sn, z.cs);
+  B g(T(0)), gd(T(0)), gdd(T(0));
+  for (int i = 0; i < n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W;
+    const B e = L::load(z.e + at), c = L::load(z.cs + at), es = e * L::load(z.sn + at);
+    const B ez = es * L::pick(in1, b.zw_wd, at);
+    const B p11 = e * c + ez, p12 = es * L::pick(in1, b.inv_wd, at), p21 = -es * L::pick(in1, b.w2_wd, at);
+    const B p22 = e * c - ez, ox = L::load(z.ox + at), ov = L::load(z.ov + at);
+    const B x = p11 * ox + p12 * ov, v = p21 * ox + p22 * ov, psi = L::load(b.psi_cur + at);
+    g += psi * x;
+    gd += psi * v;
+    gdd -= psi * (L::pick(in1, b.two_zw, at) * v + L::pick(in1, b.w2, at) * x);
+    L::store(z.ax + at, x);
+    L::store(z.av + at, v);
+  }
+  const B cn = L::load(z.cs + ph), snn = L::load(z.sn + ph);
+  finish_lanes<T, Arch>(b, z, g, gd, gdd, B(sk) * cn + B(ck) * snn, B(ck) * cn - B(sk) * snn);
+}
+
+// contact_q of every lane's state (x, v) into z.q.
+template <class T, class Arch>
+void contact_q_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* x, const T* v) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  const B zeta = L::load(b.xi[1]);
+  B q(T(0));
+  for (int i = 0; i < b.n; ++i) {
+    const size_t at = static_cast<size_t>(i) * L::W;
+    const B w(km.w(1, i));
+    q += B(km.psi(1, i)) * (L::load(v + at) + B(T(2)) * zeta * w * L::load(x + at)) / (w * w);
+  }
+  L::store(z.q, q);
+}
+
+// switch_state (without tangents or hook) of the lanes with sw[l] at their roots (state rx, rv at offset z.t, phase
+// z.sp, z.cp): contacts closed and opened, the switched state into the origin (ox, ov, z.os) and the lane's tables
+// (enter_state). Lanes without sw[l] are idle: their buffers are overwritten.
+template <class T, class Arch>
+void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEventBuffers<T>& z, const bool* sw, int m,
+                  int k, const KernelConfig& cfg, const PhaseView<T>& ph) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  constexpr int W = L::W;
+  const int n = b.n;
+  contact_q_lanes<T, Arch>(km, b, z, z.rx, z.rv);
+  alignas(64) T inv_to[W];
+  int32_t from0[W];
+  for (int l = 0; l < W; ++l) {
+    const int to = 1 - b.state[l];
+    from0[l] = b.state[l] == 0;
+    inv_to[l] = km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0);
+    if (sw[l] && b.state[l] == 1) { // release: close the open contact
+      const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k), ph.sin(k + 1), ph.cos(k + 1)};
+      close_contact(lv, z.q[l], event_time(b, l, m, k, z.t[l], cfg), z.sp[l], z.cp[l], cfg);
+    }
+  }
+  const auto in1 = L::ones(b.state), f0m = L::ones(from0);
+  const B om = L::load(b.omega), sp = L::load(z.sp), cp = L::load(z.cp), inv = L::load(inv_to);
+  for (int i = 0; i < n; ++i) { // eta, eta' in the state switched from, into (ax, av)
+    const size_t at = static_cast<size_t>(i) * W;
+    const B P = L::pick(in1, b.P, at), Q = L::pick(in1, b.Q, at);
+    L::store(z.ax + at, L::load(z.rx + at) + P * sp + Q * cp + L::pick(in1, b.eta_c, at));
+    L::store(z.av + at, L::load(z.rv + at) + om * (P * cp - Q * sp));
+  }
+  int dirs[2] = {0, 0}; // switching lanes from state 0, from state 1
+  for (int l = 0; l < W; ++l) dirs[b.state[l]] += sw[l];
+  B r(T(0)), rv(T(0)), gd(T(0)); // T01 (from 0) or T10 = T01^T (from 1) into (ex, ev), and the map's sums
+  for (int p = 0; p < n; ++p) {
+    B e(T(0)), ed(T(0));
+    for (int q = 0; q < n; ++q) {
+      const B t = dirs[1] == 0   ? B(km.t01(p, q))
+                  : dirs[0] == 0 ? B(km.t01(q, p))
+                                 : xsimd::select(f0m, B(km.t01(p, q)), B(km.t01(q, p)));
+      e += t * L::load(z.ax + static_cast<size_t>(q) * W);
+      ed += t * L::load(z.av + static_cast<size_t>(q) * W);
+    }
+    L::store(z.ex + static_cast<size_t>(p) * W, e);
+    L::store(z.ev + static_cast<size_t>(p) * W, ed);
+    const B psi_to = xsimd::select(f0m, B(km.psi(1, p)), B(km.psi(0, p)));
+    r += psi_to * e;
+    rv += psi_to * ed;
+    gd += xsimd::select(f0m, B(km.psi(0, p)), B(km.psi(1, p))) * L::load(z.av + static_cast<size_t>(p) * W);
+  }
+  const B c = L::load(b.g0[0]); // g0 of S0 is the clearance
+  for (int i = 0; i < n; ++i) { // homogeneous coordinates in the state switched to, into the origin
+    const size_t at = static_cast<size_t>(i) * W;
+    const B psi_to = xsimd::select(f0m, B(km.psi(1, i)), B(km.psi(0, i)));
+    B en = L::load(z.ex + at) - r * inv * psi_to;
+    const B edn = L::load(z.ev + at) - (rv - gd) * inv * psi_to;
+    en -= c * inv * psi_to;
+    const B P = L::pick(f0m, b.P, at), Q = L::pick(f0m, b.Q, at);
+    L::store(z.ox + at, en - (P * sp + Q * cp + L::pick(f0m, b.eta_c, at)));
+    L::store(z.ov + at, edn - om * (P * cp - Q * sp));
+  }
+  for (int l = 0; l < W; ++l) {
+    if (!sw[l]) continue;
+    z.os[l] = z.t[l];
+    enter_state(km, b, l, 1 - b.state[l], z.ox + l, z.ov + l, W, false);
+    ++b.switches[l];
+  }
+  refresh_bound_batch<T, Arch>(km, b, z.ox, z.ov, sw);
+  contact_q_lanes<T, Arch>(km, b, z, z.ox, z.ov);
+  for (int l = 0; l < W; ++l)
+    if (sw[l] && b.state[l] == 1) // contact begins
+      open_contact(b, l, z.q[l], event_time(b, l, m, k, z.t[l], cfg), m, z.sp[l], z.cp[l]);
+}
+
+} // namespace detail
+
+/// handle_lane_step for the lanes of one full SIMD block with flagged[l] set, in lock step. Rounds: every lane
+/// searching its interval classifies it (clear: the lane completes; bisection needed: the lane carries on alone in
+/// resume_lane_step; a root: Hermite start); the Halley iterations of all lanes with a root share SIMD evaluations
+/// until each has its root; all of them switch together, and one SIMD evaluation gives each its step end. Needs a
+/// block without tangents or switch hook.
+template <class T, class Arch>
+void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const PhaseView<T>& ph, const bool* flagged, int m,
+                       int k, bool flip, const KernelConfig& cfg) {
+  using namespace detail;
+  using L = LaneMath<T, Arch>;
+  constexpr int W = L::W;
+  const int n = km.n;
+  const BatchEventBuffers<T> z(b.event_scratch, n, W);
+  const T sk = ph.sin(k), ck = ph.cos(k), sk1 = ph.sin(k + 1), ck1 = ph.cos(k + 1);
+  const size_t nw = static_cast<size_t>(n) * W;
+  const T* xr = b.x_read(flip);
+  const T* vr = b.v_read(flip);
+  const T* xw = b.x_write(flip);
+  const T* vw = b.v_write(flip);
+  for (size_t i = 0; i < nw; i += W) {
+    L::store(z.ox + i, L::load(xr + i)), L::store(z.ov + i, L::load(vr + i));
+    L::store(z.ex + i, L::load(xw + i)), L::store(z.ev + i, L::load(vw + i));
+  }
+  LaneTask<T> task[W];
+  bool root[W];
+  for (int l = 0; l < W; ++l) {
+    z.os[l] = 0, z.sp[l] = sk, z.cp[l] = ck;
+    if (flagged[l] && lane_step_admissible(b, l)) task[l].phase = LanePhase::Search;
+  }
+  auto samples = [&](int l, T s) { return Sample<T>{s, z.f[l], z.d[l], z.dd[l]}; };
+  at_origin_lanes<T, Arch>(b, z, z.ox, z.ov);
+  for (int l = 0; l < W; ++l) task[l].f0 = samples(l, 0);
+  for (int l = 0; l < W; ++l) z.sp[l] = sk1, z.cp[l] = ck1;
+  at_origin_lanes<T, Arch>(b, z, z.ex, z.ev);
+  for (int l = 0; l < W; ++l) task[l].f1 = samples(l, b.h[l]);
+  LaneState<T> o, end;
+  for (;;) {
+    bool any_root = false;
+    for (int l = 0; l < W; ++l) { // classify every searching lane's interval
+      LaneTask<T>& q = task[l];
+      root[l] = false;
+      if (q.phase != LanePhase::Search) continue;
+      const SearchLimits<T> lim = search_limits(b, l);
+      const Interval c = classify_interval(q.f0, q.f1, lim.M, lim.J, b.noise[l], lim.min_width, false);
+      if (c == Interval::Root && q.events == kMaxEventsPerStep) {
+        b.status[l] = kLaneEventStorm;
+        q.phase = LanePhase::Idle;
+      } else if (c == Interval::Root) {
+        q.lo = q.f0, q.hi = q.f1, q.len = q.f1.s - q.f0.s, q.it = 0;
+        q.t = hermite_root(q.lo, q.hi);
+        q.phase = LanePhase::Root;
+        any_root = true;
+      } else { // no crossing left (Clear), or bisection needed (Split: the per-lane code carries on)
+        const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
+        gather_lane(z.ox, z.ov, z.os[l], l, n, W, o);
+        gather_lane(z.ex, z.ev, b.h[l], l, n, W, end);
+        if (c == Interval::Clear)
+          complete_lane_step(lv, o, end, q.f0, q.f1, q.moved, m, flip, cfg);
+        else
+          resume_lane_step(lv, o, end, q.f0, q.f1, q.moved, q.events, m, k, flip, cfg);
+        q.phase = LanePhase::Idle;
+      }
+    }
+    if (!any_root) return;
+    for (bool searching = true; searching;) { // Halley iterations until every lane has its root
+      searching = false;
+      for (int l = 0; l < W; ++l) {
+        LaneTask<T>& q = task[l];
+        z.t[l] = z.os[l];
+        if (q.phase == LanePhase::Root) z.t[l] = q.t = bracket_guard(q.t, q.lo, q.hi);
+      }
+      evaluate_lanes<T, Arch>(b, z, sk, ck);
+      for (int l = 0; l < W; ++l) {
+        LaneTask<T>& q = task[l];
+        if (q.phase != LanePhase::Root) continue;
+        const Sample<T> p = samples(l, q.t);
+        T step = 0;
+        const Halley r = halley_step(q.lo, q.hi, q.len, search_limits(b, l).tol, q.it++, p, q.t, step);
+        if (r == Halley::Next) {
+          searching = true;
+          continue;
+        }
+        gather_lane(z.ax, z.av, p.s, l, n, W, o);
+        if (r == Halley::DoneTaylor) {
+          taylor_state(b, l, o, step);
+          o.s = q.t;
+        }
+        for (int i = 0; i < n; ++i) z.rx[i * W + l] = o.x[i], z.rv[i * W + l] = o.v[i];
+        q.t = o.s; // the root
+        const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
+        lv.phase(o.s, z.sp[l], z.cp[l]);
+        q.phase = LanePhase::Switch;
+        root[l] = true;
+      }
+    }
+    for (int l = 0; l < W; ++l) z.t[l] = root[l] ? task[l].t : z.os[l];
+    switch_lanes<T, Arch>(km, b, z, root, m, k, cfg, ph);
+    at_origin_lanes<T, Arch>(b, z, z.ox, z.ov); // f at the switch (phase z.sp, z.cp of each root)
+    for (int l = 0; l < W; ++l) {
+      z.t[l] = z.os[l];
+      if (!root[l]) continue;
+      task[l].f0 = samples(l, z.os[l]);
+      task[l].f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
+      z.t[l] = b.h[l];
+    }
+    evaluate_lanes<T, Arch>(b, z, sk, ck); // the step end after the switch
+    for (int l = 0; l < W; ++l) {
+      if (!root[l]) continue;
+      for (int i = 0; i < n; ++i) z.ex[i * W + l] = z.ax[i * W + l], z.ev[i * W + l] = z.av[i * W + l];
+      task[l].f1 = samples(l, b.h[l]);
+      task[l].moved = true;
+      ++task[l].events;
+      task[l].phase = LanePhase::Search;
+    }
+  }
+}
+
+} // namespace vs::kernel

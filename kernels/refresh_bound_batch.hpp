@@ -1,0 +1,63 @@
+// The detector refresh (refresh_bound, kernels/lane_state.hpp) of a whole SIMD block at once.
+#pragma once
+
+#include "kernels/lane_view.hpp"
+
+#include <xsimd/xsimd.hpp>
+
+#include <algorithm>
+#include <limits>
+
+namespace vs::kernel {
+
+// GCC 12 warns about the deliberately undefined pass-through operand of its own AVX-512 sqrt intrinsic.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+/// refresh_bound (kernels/lane_state.hpp) of all W lanes at once from the state x, v ([mode][lane]), or only of the
+/// lanes with only[l] set; the same arithmetic in the same order, so bit-identical to it lane by lane.
+template <class T, class Arch>
+void refresh_bound_batch(const ModalView<T>& km, const LaneView<T>& b, const T* x, const T* v, const bool* only = nullptr) {
+  using B = xsimd::batch<T, Arch>;
+  struct V {
+    static B load(const T* p) { return B::load_aligned(p); }
+    static void store(T* p, const B& a) { a.store_aligned(p); }
+  };
+  constexpr int W = static_cast<int>(B::size);
+  alignas(64) T st[W];
+  for (int l = 0; l < W; ++l) st[l] = static_cast<T>(b.state[l]);
+  const auto in1 = V::load(st) > B(T(0.5));
+  const B xi = xsimd::select(in1, V::load(b.xi[1]), V::load(b.xi[0]));
+  const B gs = V::load(b.gs_cur), gc = V::load(b.gc_cur), forcing = xsimd::sqrt(gs * gs + gc * gc);
+  const B one(T(1)), two(T(2)), four(T(4));
+  B curvature(T(0)), jerk(T(0)), scale = forcing + xsimd::abs(V::load(b.g0_cur));
+  for (int i = 0; i < b.n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W;
+    const B w = xsimd::select(in1, B(km.w(1, i)), B(km.w(0, i))), psi = xsimd::abs(V::load(b.psi_cur + at));
+    const B xv = V::load(x + at), vv = V::load(v + at);
+    const B r = xsimd::sqrt(vv * vv + w * w * xv * xv);
+    curvature += psi * w * (one + two * xi) * r;
+    jerk += psi * w * w * (one + two * xi + four * xi * xi) * r;
+    scale += psi * r / w;
+  }
+  const B om = V::load(b.omega), h = V::load(b.h);
+  curvature = curvature + om * om * forcing;
+  alignas(64) T out[4][W];
+  T* dst[4] = {b.curvature, b.jerk, b.margin, b.noise};
+  if (only)
+    for (int j = 0; j < 4; ++j) dst[j] = out[j];
+  V::store(dst[0], curvature);
+  V::store(dst[1], jerk + om * om * om * forcing);
+  V::store(dst[2], B(static_cast<T>(b.safety)) * curvature * h * h / B(T(8)));
+  V::store(dst[3], B(std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon())) * scale);
+  if (only)
+    for (int l = 0; l < W; ++l)
+      if (only[l]) b.curvature[l] = out[0][l], b.jerk[l] = out[1][l], b.margin[l] = out[2][l], b.noise[l] = out[3][l];
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+} // namespace vs::kernel

@@ -1,0 +1,111 @@
+// The batch event handler (kernels/batch_events.hpp: a block's flagged lanes in lock step, evaluations and switches
+// in SIMD across lanes) against the per-lane handler it replaces: the same numbers bit for bit on every compiled SIMD
+// target, in double and float, on lanes that touch, clear, are preloaded, or graze (where intervals need bisection
+// and lanes leave the lock step for the per-lane code).
+#include "kernels/batch_kernel.hpp"
+#include "kernels/kernel_api.hpp"
+#include "kernels/kernel_model.hpp"
+#include "kernels/lane_block.hpp"
+#include "kernels/lane_events.hpp"
+#include "model/modes.hpp"
+#include "model/params.hpp"
+
+#include "support/lane_fixtures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+namespace vs::test {
+namespace {
+
+// 43 lanes (no multiple of any batch width): omega* over [0.5, 3.5] cycling a touching, open and preloaded gap, and
+// 7 lanes just below the paper set's grazing frequency (2.3912772, tests/test_fail_grazing.cpp).
+std::vector<LaneSpec> event_lanes(const ModalModel& m) {
+  std::vector<LaneSpec> lanes;
+  for (int l = 0; l < 36; ++l) {
+    const double omega = 0.5 + 3.0 * l / 35, amp = free_gap_amplitude(m, omega, 9.81, 0.01);
+    lanes.push_back(LaneSpec{.omega_star = omega, .c = (l % 3 == 0 ? 0.0 : (l % 3 == 1 ? 0.2 : -0.2)) * amp});
+  }
+  for (int l = 0; l < 7; ++l) lanes.push_back(LaneSpec{.omega_star = 2.3912772016 - std::pow(10.0, -3.0 - l)});
+  return lanes;
+}
+
+TEST(BatchEvents, EqualThePerLaneHandlerOnEveryTarget) {
+  const ModalModel m = solve_modes(paper2007()).modal();
+  const std::vector<LaneSpec> lanes = event_lanes(m);
+  for (Target t : available_targets()) {
+    if (t == Target::Scalar) continue;
+    for (Precision p : {Precision::Double, Precision::Float}) {
+      SCOPED_TRACE(testing::Message() << "target " << static_cast<int>(t) << " precision " << static_cast<int>(p));
+      KernelConfig cfg;
+      cfg.transient = 150;
+      cfg.record = 30;
+      LaneResults batch, single;
+      run_lanes(m, lanes, cfg, p, t, batch);
+      cfg.batch_events = false;
+      run_lanes(m, lanes, cfg, p, t, single);
+      EXPECT_GT(single.offsets.back(), 1000);
+      ASSERT_EQ(batch.offsets, single.offsets);
+      EXPECT_EQ(batch.status, single.status);
+      EXPECT_EQ(batch.switches, single.switches);
+      EXPECT_EQ(batch.final_state, single.final_state);
+      EXPECT_EQ(batch.final_eta, single.final_eta);
+      EXPECT_EQ(batch.final_eta_dot, single.final_eta_dot);
+      EXPECT_EQ(batch.approach, single.approach);
+      EXPECT_EQ(std::memcmp(batch.impacts.data(), single.impacts.data(), single.impacts.size() * sizeof(ImpactRecord)), 0);
+    }
+  }
+}
+
+// One SSE2 block (2 lanes in double, close in frequency, touching: they switch in the same steps) taken through the
+// steps of a period from the same state twice, by step_batch with the batch handler and with the per-lane one: every
+// array of the block equal after each step, and steps where both lanes switched (the batch handler ran) do occur.
+TEST(BatchEvents, BlockStepEqualsPerLaneStepOnSse2) {
+  static_assert(kernel::kBatchEventMinLanes <= 2, "two flagged lanes must take the batch handler");
+  const ModalModel model = solve_modes(paper2007()).modal();
+  const kernel::KernelModel<double> km = kernel::make_kernel_model<double>(model);
+  const kernel::PhaseTable<double> ph(32);
+  KernelConfig cfg;
+  cfg.transient = 20;
+  cfg.record = 2;
+  LaneSpec lanes[2] = {LaneSpec{.omega_star = 1.36}, LaneSpec{.omega_star = 1.3605}};
+  kernel::LaneBlock<double> start;
+  start.init(km, lanes, nullptr, 2, 2, cfg);
+  cfg.transient = 10, cfg.record = 1; // settle for 11 periods first
+  kernel::run_block<double, xsimd::sse2>(km, start, cfg, ph);
+  cfg.transient = 0, cfg.record = 22;
+  int both_switched = 0;
+  bool flip = false;
+  for (int k = 0; k < 32; ++k, flip = !flip) {
+    kernel::LaneBlock<double> a = start, b = start;
+    KernelConfig off = cfg;
+    off.batch_events = false;
+    kernel::step_batch<double, xsimd::sse2, false>(km.view(), a.view(), ph.view(), cfg, 11, k, flip);
+    kernel::step_batch<double, xsimd::sse2, false>(km.view(), b.view(), ph.view(), off, 11, k, flip);
+    EXPECT_EQ(a.xa, b.xa) << k;
+    EXPECT_EQ(a.xb, b.xb) << k;
+    EXPECT_EQ(a.va, b.va) << k;
+    EXPECT_EQ(a.vb, b.vb) << k;
+    EXPECT_EQ(a.state, b.state) << k;
+    EXPECT_EQ(a.switches, b.switches) << k;
+    EXPECT_EQ(a.count, b.count) << k;
+    EXPECT_EQ(a.status, b.status) << k;
+    EXPECT_EQ(a.fprev, b.fprev) << k;
+    EXPECT_EQ(a.curvature, b.curvature) << k;
+    EXPECT_EQ(a.jerk, b.jerk) << k;
+    EXPECT_EQ(a.noise, b.noise) << k;
+    EXPECT_EQ(a.phi_cur, b.phi_cur) << k;
+    EXPECT_EQ(a.tau_in, b.tau_in) << k;
+    EXPECT_EQ(a.q_in, b.q_in) << k;
+    EXPECT_EQ(std::memcmp(a.impacts.data(), b.impacts.data(), a.impacts.size() * sizeof(ImpactRecord)), 0) << k;
+    both_switched += a.switches[0] > start.switches[0] && a.switches[1] > start.switches[1];
+    start = std::move(a);
+  }
+  EXPECT_GT(both_switched, 0);
+}
+
+} // namespace
+} // namespace vs::test
