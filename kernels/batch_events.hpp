@@ -21,15 +21,16 @@ template <class T> struct BatchEventBuffers {
   T *ax, *av; ///< [mode][lane] the state at the last evaluation
   T *rx, *rv; ///< [mode][lane] the state at each lane's root
   T *decay, *angle, *e, *sn, *cs; ///< [mode + 1][lane] exp and sincos arguments and results (slot n: the phase)
+  T *pe, *psn, *pcs; ///< the results of the active lanes packed: [active lane][mode + 1]
   T *os, *t, *f, *d, *dd, *sp, *cp, *q; ///< [lane] origin offset, evaluation offset, samples, phase, contact q
 
   /// Number of T the buffers take.
-  static size_t size(int n, int W) { return (8 * static_cast<size_t>(n) + 5 * static_cast<size_t>(n + 1) + 8) * W; }
+  static size_t size(int n, int W) { return (8 * static_cast<size_t>(n) + 8 * static_cast<size_t>(n + 1) + 8) * W; }
 
   BatchEventBuffers(T* p, int n, int W) {
     const size_t nw = static_cast<size_t>(n) * W, n1w = nw + W;
     for (T** a : {&ox, &ov, &ex, &ev, &ax, &av, &rx, &rv}) *a = p, p += nw;
-    for (T** a : {&decay, &angle, &e, &sn, &cs}) *a = p, p += n1w;
+    for (T** a : {&decay, &angle, &e, &sn, &cs, &pe, &psn, &pcs}) *a = p, p += n1w;
     for (T** a : {&os, &t, &f, &d, &dd, &sp, &cp, &q}) *a = p, p += W;
   }
 };
@@ -106,27 +107,58 @@ void at_origin_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const 
   finish_lanes<T, Arch>(b, z, g, gd, gdd, L::load(z.sp), L::load(z.cp));
 }
 
-// EventLane::evaluate of every lane: the state at offset z.t propagated exactly from the origin (ox, ov at z.os)
-// into (ax, av), f and its derivatives there into z.f, z.d, z.dd (phase at the step start: sk, ck).
-template <class T, class Arch> void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, T sk, T ck) {
+// exp and sincos of n entries as EventLane::evaluate takes them: the target's, or the SSE2 reference.
+template <class T> void lane_exp_sincos(const LaneView<T>& b, T* decay, T* angle, int n, T* e, T* s, T* c) {
+  if (b.exp_sincos)
+    b.exp_sincos(decay, angle, n, e, s, c);
+  else
+    exp_sincos_host(decay, angle, n, e, s, c);
+}
+
+// EventLane::evaluate of the lanes with active[l]: the state at offset z.t propagated exactly from the origin
+// (ox, ov at z.os) into (ax, av), f and its derivatives there into z.f, z.d, z.dd (phase at the step start: sk, ck).
+// The exp and sincos arguments of fewer than W active lanes are packed, so that the batches carry no idle lanes;
+// the other lanes compute with stale (finite) values and their results are not used.
+template <class T, class Arch>
+void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const bool* active, T sk, T ck) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   constexpr int W = L::W;
-  const int n = b.n;
+  const int n = b.n, n1 = n + 1;
   const auto in1 = L::ones(b.state);
   const B t = L::load(z.t), dt = t - L::load(z.os);
-  for (int i = 0; i < n; ++i) {
-    const size_t at = static_cast<size_t>(i) * W;
-    L::store(z.decay + at, -L::pick(in1, b.zw, at) * dt);
-    L::store(z.angle + at, L::pick(in1, b.wd, at) * dt);
-  }
   const size_t ph = static_cast<size_t>(n) * W;
-  L::store(z.decay + ph, B(T(0)));
-  L::store(z.angle + ph, L::load(b.omega) * t);
-  if (b.exp_sincos) // as EventLane::evaluate: the target's exp and sincos, or the SSE2 reference
-    b.exp_sincos(z.decay, z.angle, (n + 1) * W, z.e, z.sn, z.cs);
-  else
-    exp_sincos_host(z.decay, z.angle, (n + 1) * W, z.e, z.sn, z.cs);
+  int lanes[W], count = 0;
+  for (int l = 0; l < W; ++l)
+    if (active[l]) lanes[count++] = l;
+  if (count == W) {
+    for (int i = 0; i < n; ++i) {
+      const size_t at = static_cast<size_t>(i) * W;
+      L::store(z.decay + at, -L::pick(in1, b.zw, at) * dt);
+      L::store(z.angle + at, L::pick(in1, b.wd, at) * dt);
+    }
+    L::store(z.decay + ph, B(T(0)));
+    L::store(z.angle + ph, L::load(b.omega) * t);
+    lane_exp_sincos(b, z.decay, z.angle, n1 * W, z.e, z.sn, z.cs);
+  } else {
+    for (int a = 0; a < count; ++a) { // the arguments as the per-lane code forms them, lane after lane
+      const int l = lanes[a], s = b.state[l];
+      const T d = z.t[l] - z.os[l];
+      for (int i = 0; i < n; ++i) {
+        const size_t at = static_cast<size_t>(i) * W + l;
+        z.decay[a * n1 + i] = -b.zw[s][at] * d;
+        z.angle[a * n1 + i] = b.wd[s][at] * d;
+      }
+      z.decay[a * n1 + n] = 0;
+      z.angle[a * n1 + n] = b.omega[l] * z.t[l];
+    }
+    lane_exp_sincos(b, z.decay, z.angle, count * n1, z.pe, z.psn, z.pcs);
+    for (int a = 0; a < count; ++a)
+      for (int i = 0; i <= n; ++i) {
+        const size_t at = static_cast<size_t>(i) * W + lanes[a];
+        z.e[at] = z.pe[a * n1 + i], z.sn[at] = z.psn[a * n1 + i], z.cs[at] = z.pcs[a * n1 + i];
+      }
+  }
   B g(T(0)), gd(T(0)), gdd(T(0));
   for (int i = 0; i < n; ++i) {
     const size_t at = static_cast<size_t>(i) * W;
@@ -289,8 +321,11 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
         any_root = true;
       } else { // no crossing left (Clear), or bisection needed (Split: the per-lane code carries on)
         const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-        gather_lane(z.ox, z.ov, z.os[l], l, n, W, o);
-        gather_lane(z.ex, z.ev, b.h[l], l, n, W, end);
+        // complete_lane_step reads the states only after a switch or at a turning point toward one.
+        if (c == Interval::Split || q.moved || (m >= cfg.transient && q.f0.d > 0 && q.f1.d < 0)) {
+          gather_lane(z.ox, z.ov, z.os[l], l, n, W, o);
+          gather_lane(z.ex, z.ev, b.h[l], l, n, W, end);
+        }
         if (c == Interval::Clear)
           complete_lane_step(lv, o, end, q.f0, q.f1, q.moved, m, flip, cfg);
         else
@@ -301,12 +336,14 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     if (!any_root) return;
     for (bool searching = true; searching;) { // Halley iterations until every lane has its root
       searching = false;
+      bool active[W];
       for (int l = 0; l < W; ++l) {
         LaneTask<T>& q = task[l];
         z.t[l] = z.os[l];
-        if (q.phase == LanePhase::Root) z.t[l] = q.t = bracket_guard(q.t, q.lo, q.hi);
+        active[l] = q.phase == LanePhase::Root;
+        if (active[l]) z.t[l] = q.t = bracket_guard(q.t, q.lo, q.hi);
       }
-      evaluate_lanes<T, Arch>(b, z, sk, ck);
+      evaluate_lanes<T, Arch>(b, z, active, sk, ck);
       for (int l = 0; l < W; ++l) {
         LaneTask<T>& q = task[l];
         if (q.phase != LanePhase::Root) continue;
@@ -340,7 +377,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
       task[l].f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
       z.t[l] = b.h[l];
     }
-    evaluate_lanes<T, Arch>(b, z, sk, ck); // the step end after the switch
+    evaluate_lanes<T, Arch>(b, z, root, sk, ck); // the step end after the switch
     for (int l = 0; l < W; ++l) {
       if (!root[l]) continue;
       for (int i = 0; i < n; ++i) z.ex[i * W + l] = z.ax[i * W + l], z.ev[i * W + l] = z.av[i * W + l];
