@@ -192,6 +192,28 @@ void contact_q_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEv
   L::store(z.q, q);
 }
 
+// The root states of the lanes with found[l] into (rx, rv): the evaluated state (ax, av) carried over steps[l] by
+// taylor_advance where steps[l] != 0 (taylor_state of every such lane at once, without tangents).
+template <class T, class Arch> void taylor_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* steps, const bool* found) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  constexpr int W = L::W;
+  const auto in1 = L::ones(b.state);
+  const B d = L::load(steps);
+  const auto move = d != B(T(0));
+  const B two(T(2)), six(T(6));
+  for (int i = 0; i < b.n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W;
+    const B tz = L::pick(in1, b.two_zw, at), w2 = L::pick(in1, b.w2, at), x = L::load(z.ax + at), v = L::load(z.av + at);
+    const B a = -tz * v - w2 * x, j = -tz * a - w2 * v, q = -tz * j - w2 * a;
+    alignas(64) T xs[W], vs[W];
+    L::store(xs, xsimd::select(move, x + d * (v + d * (a / two + d * j / six)), x));
+    L::store(vs, xsimd::select(move, v + d * (a + d * (j / two + d * q / six)), v));
+    for (int l = 0; l < W; ++l)
+      if (found[l]) z.rx[at + l] = xs[l], z.rv[at + l] = vs[l];
+  }
+}
+
 // switch_state (without tangents or hook) of the lanes with sw[l] at their roots (state rx, rv at offset z.t, phase
 // z.sp, z.cp): contacts closed and opened, the switched state into the origin (ox, ov, z.os) and the lane's tables
 // (enter_state). Lanes without sw[l] are idle: their buffers are overwritten.
@@ -344,28 +366,26 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
         if (active[l]) z.t[l] = q.t = bracket_guard(q.t, q.lo, q.hi);
       }
       evaluate_lanes<T, Arch>(b, z, active, sk, ck);
+      alignas(64) T steps[W] = {};
+      bool found[W] = {};
       for (int l = 0; l < W; ++l) {
         LaneTask<T>& q = task[l];
         if (q.phase != LanePhase::Root) continue;
         const Sample<T> p = samples(l, q.t);
-        T step = 0;
-        const Halley r = halley_step(q.lo, q.hi, q.len, search_limits(b, l).tol, q.it++, p, q.t, step);
+        const Halley r = halley_step(q.lo, q.hi, q.len, search_limits(b, l).tol, q.it++, p, q.t, steps[l]);
         if (r == Halley::Next) {
+          steps[l] = 0;
           searching = true;
           continue;
         }
-        gather_lane(z.ax, z.av, p.s, l, n, W, o);
-        if (r == Halley::DoneTaylor) {
-          taylor_state(b, l, o, step);
-          o.s = q.t;
-        }
-        for (int i = 0; i < n; ++i) z.rx[i * W + l] = o.x[i], z.rv[i * W + l] = o.v[i];
-        q.t = o.s; // the root
+        if (r == Halley::Done) steps[l] = 0; // the root is the sampled point
+        found[l] = true;
         const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-        lv.phase(o.s, z.sp[l], z.cp[l]);
+        lv.phase(q.t, z.sp[l], z.cp[l]); // q.t: the root
         q.phase = LanePhase::Switch;
         root[l] = true;
       }
+      taylor_lanes<T, Arch>(b, z, steps, found);
     }
     for (int l = 0; l < W; ++l) z.t[l] = root[l] ? task[l].t : z.os[l];
     switch_lanes<T, Arch>(km, b, z, root, m, k, cfg, ph);
