@@ -11,6 +11,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include <cstdint>
+#include <limits>
 
 namespace vs::kernel {
 
@@ -214,6 +215,48 @@ template <class T, class Arch> void taylor_lanes(const LaneView<T>& b, const Bat
   }
 }
 
+// hermite_root of the bracket (lo, hi) of every lane with act[l], into its task's t: the same Newton iteration on
+// the quintic, lane by lane in SIMD slots (each lane's iterates and stopping point as in the per-lane code).
+template <class T, class Arch> void hermite_lanes(LaneTask<T>* task, const bool* act) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  using M = typename L::M;
+  constexpr int W = L::W;
+  alignas(64) T as[W], af[W], ad[W], add[W], bs[W], bf[W], bd[W], bdd[W], fin[W];
+  for (int l = 0; l < W; ++l) {
+    const Sample<T> a = act[l] ? task[l].lo : Sample<T>{0, -1, 1, 0}, b = act[l] ? task[l].hi : Sample<T>{1, 1, 1, 0};
+    as[l] = a.s, af[l] = a.f, ad[l] = a.d, add[l] = a.dd, bs[l] = b.s, bf[l] = b.f, bd[l] = b.d, bdd[l] = b.dd;
+    fin[l] = act[l] ? T(0) : T(1);
+  }
+  const B a_s = L::load(as), len = L::load(bs) - a_s, two(T(2)), half_div(T(2));
+  const B f0 = L::load(af), d0 = L::load(ad) * len, c0 = L::load(add) * len * len / half_div;
+  const B f1 = L::load(bf), d1 = L::load(bd) * len, c1 = L::load(bdd) * len * len / half_div;
+  const B r0 = f1 - f0 - d0 - c0, r1 = d1 - d0 - two * c0, r2 = two * c1 - two * c0;
+  const B k3 = B(T(10)) * r0 - B(T(4)) * r1 + r2 / two, k4 = B(T(-15)) * r0 + B(T(7)) * r1 - r2;
+  const B k5 = B(T(6)) * r0 - B(T(3)) * r1 + r2 / two;
+  const B eps4(4 * std::numeric_limits<T>::epsilon()), three(T(3)), four(T(4)), five(T(5));
+  B lo(T(0)), hi(T(1)), u = f0 / (f0 - f1), root(T(0));
+  M done = L::load(fin) > B(T(0.5));
+  for (int it = 0; it < 60 && !xsimd::all(done); ++it) {
+    const B p = f0 + u * (d0 + u * (c0 + u * (k3 + u * (k4 + u * k5))));
+    const B dp = d0 + u * (two * c0 + u * (three * k3 + u * (four * k4 + u * five * k5)));
+    const M pos = p > B(T(0));
+    hi = xsimd::select(pos && !done, u, hi);
+    lo = xsimd::select(!pos && !done, u, lo);
+    B next = xsimd::select(dp != B(T(0)), u - p / dp, (lo + hi) / two);
+    const M conv = xsimd::abs(next - u) <= eps4 && !done;
+    root = xsimd::select(conv, a_s + len * next, root);
+    done = done || conv;
+    next = xsimd::select(!(next > lo && next < hi), (lo + hi) / two, next);
+    u = xsimd::select(done, u, next);
+  }
+  root = xsimd::select(done && !(L::load(fin) > B(T(0.5))), root, a_s + len * u);
+  alignas(64) T out[W];
+  L::store(out, root);
+  for (int l = 0; l < W; ++l)
+    if (act[l]) task[l].t = out[l];
+}
+
 // switch_state (without tangents or hook) of the lanes with sw[l] at their roots (state rx, rv at offset z.t, phase
 // z.sp, z.cp): contacts closed and opened, the switched state into the origin (ox, ov, z.os) and the lane's tables
 // (enter_state). Lanes without sw[l] are idle: their buffers are overwritten.
@@ -338,9 +381,8 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
         q.phase = LanePhase::Idle;
       } else if (c == Interval::Root) {
         q.lo = q.f0, q.hi = q.f1, q.len = q.f1.s - q.f0.s, q.it = 0;
-        q.t = hermite_root(q.lo, q.hi);
         q.phase = LanePhase::Root;
-        any_root = true;
+        root[l] = any_root = true;
       } else { // no crossing left (Clear), or bisection needed (Split: the per-lane code carries on)
         const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
         // complete_lane_step reads the states only after a switch or at a turning point toward one.
@@ -356,6 +398,8 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
       }
     }
     if (!any_root) return;
+    hermite_lanes<T, Arch>(task, root); // the Halley iterations start from the quintic Hermite roots
+    for (int l = 0; l < W; ++l) root[l] = false;
     for (bool searching = true; searching;) { // Halley iterations until every lane has its root
       searching = false;
       bool active[W];
