@@ -18,18 +18,24 @@ namespace {
 // One sweep of `lanes` lanes over `periods` periods; args: target (vs::Target as int), prec (0 double, 1 float),
 // threads, modes, lanes, periods. Counters: lane_periods, events (state switches, i.e. contact starts and ends),
 // impacts (recorded contacts), gflops (flop count of the vector loop, flop_count.hpp) per second; batch_width.
+// The sweep settings of a BM_Sweep-style case from its arguments (target, prec, threads, modes, lanes, periods).
+SweepSpec spec_of(const benchmark::State& state) {
+  SweepSpec spec;
+  spec.target = static_cast<Target>(state.range(0));
+  spec.precision = state.range(1) == 0 ? Precision::Double : Precision::Float;
+  spec.threads = static_cast<int>(state.range(2));
+  spec.kernel = sweep_config(static_cast<int>(state.range(5)));
+  return spec;
+}
+
 void BM_Sweep(benchmark::State& state) {
-  const auto target = static_cast<Target>(state.range(0));
-  const Precision precision = state.range(1) == 0 ? Precision::Double : Precision::Float;
-  const int threads = static_cast<int>(state.range(2)), modes = static_cast<int>(state.range(3));
+  const SweepSpec spec = spec_of(state);
+  const Target target = spec.target;
+  const Precision precision = spec.precision;
+  const int modes = static_cast<int>(state.range(3));
   const int lane_count = static_cast<int>(state.range(4)), periods = static_cast<int>(state.range(5));
   const ModalModel& model = paper_model(modes);
   const std::vector<LaneSpec> lanes = paper_lanes(model, lane_count);
-  SweepSpec spec;
-  spec.kernel = sweep_config(periods);
-  spec.precision = precision;
-  spec.target = target;
-  spec.threads = threads;
   const std::atomic<bool> stop{false};
   SweepResult r;
   for (auto _ : state) {
@@ -60,18 +66,12 @@ void BM_Sweep(benchmark::State& state) {
 // reaches, so the run is the vector loop and its per-period detector refresh (no event work). Counters as BM_Sweep;
 // an error if any lane switched.
 void BM_Loop(benchmark::State& state) {
-  const auto target = static_cast<Target>(state.range(0));
-  const Precision precision = state.range(1) == 0 ? Precision::Double : Precision::Float;
-  const int threads = static_cast<int>(state.range(2)), modes = static_cast<int>(state.range(3));
+  const SweepSpec spec = spec_of(state);
+  const int modes = static_cast<int>(state.range(3));
   const int lane_count = static_cast<int>(state.range(4)), periods = static_cast<int>(state.range(5));
   const ModalModel& model = paper_model(modes);
   std::vector<LaneSpec> lanes = paper_lanes(model, lane_count);
   for (LaneSpec& l : lanes) l.c = 1.0;
-  SweepSpec spec;
-  spec.kernel = sweep_config(periods);
-  spec.precision = precision;
-  spec.target = target;
-  spec.threads = threads;
   const std::atomic<bool> stop{false};
   SweepResult r;
   for (auto _ : state) {
@@ -86,8 +86,8 @@ void BM_Loop(benchmark::State& state) {
   state.counters["lane_periods"] = benchmark::Counter(n * lane_periods, benchmark::Counter::kIsRate);
   state.counters["gflops"] = benchmark::Counter(
       n * lane_periods * spec.kernel.steps_per_period * flops_per_lane_step(modes) * 1e-9, benchmark::Counter::kIsRate);
-  state.counters["batch_width"] = batch_width(target, precision);
-  state.SetLabel(target_name(target) + (precision == Precision::Double ? " double" : " float"));
+  state.counters["batch_width"] = batch_width(spec.target, spec.precision);
+  state.SetLabel(target_name(spec.target) + (spec.precision == Precision::Double ? " double" : " float"));
 }
 
 // Registers every (target, precision) x threads x modes x lanes case up to 4096 lanes (one family per target,

@@ -48,14 +48,7 @@ TEST(BatchEvents, EqualThePerLaneHandlerOnEveryTarget) {
       cfg.batch_events = false;
       run_lanes(m, lanes, cfg, p, t, single);
       EXPECT_GT(single.offsets.back(), 1000);
-      ASSERT_EQ(batch.offsets, single.offsets);
-      EXPECT_EQ(batch.status, single.status);
-      EXPECT_EQ(batch.switches, single.switches);
-      EXPECT_EQ(batch.final_state, single.final_state);
-      EXPECT_EQ(batch.final_eta, single.final_eta);
-      EXPECT_EQ(batch.final_eta_dot, single.final_eta_dot);
-      EXPECT_EQ(batch.approach, single.approach);
-      EXPECT_EQ(std::memcmp(batch.impacts.data(), single.impacts.data(), single.impacts.size() * sizeof(ImpactRecord)), 0);
+      expect_results_identical(batch, single);
     }
   }
 }

@@ -13,7 +13,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <vector>
 
 namespace vs::test {
@@ -28,17 +27,6 @@ std::vector<LaneSpec> mixed_lanes(const ModalModel& m) {
     lanes.push_back(LaneSpec{.omega_star = omega, .c = (l % 3 == 0 ? 50.0 : (l % 3 == 1 ? 0.0 : 0.2)) * amp});
   }
   return lanes;
-}
-
-void expect_identical(const LaneResults& got, const LaneResults& ref) {
-  ASSERT_EQ(got.offsets, ref.offsets);
-  EXPECT_EQ(got.status, ref.status);
-  EXPECT_EQ(got.switches, ref.switches);
-  EXPECT_EQ(got.final_state, ref.final_state);
-  EXPECT_EQ(got.final_eta, ref.final_eta);
-  EXPECT_EQ(got.final_eta_dot, ref.final_eta_dot);
-  EXPECT_EQ(got.approach, ref.approach);
-  EXPECT_EQ(std::memcmp(got.impacts.data(), ref.impacts.data(), ref.impacts.size() * sizeof(ImpactRecord)), 0);
 }
 
 TEST(GroupSteps, EqualOneStepAtATimeOnEveryTarget) {
@@ -59,7 +47,7 @@ TEST(GroupSteps, EqualOneStepAtATimeOnEveryTarget) {
       int64_t free_switches = 0;
       for (size_t l = 0; l < lanes.size(); l += 3) free_switches += single.switches[l];
       EXPECT_EQ(free_switches, 0); // and some lanes never touched
-      expect_identical(grouped, single);
+      expect_results_identical(grouped, single);
     }
   }
 }

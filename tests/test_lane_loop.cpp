@@ -13,7 +13,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -61,15 +60,8 @@ template <class T> void expect_strided_equals_scalar(Precision p) {
   LaneResults ref;
   run_lanes(m, lanes, cfg, p, Target::Scalar, ref);
   const LaneResults got = strided_run<T>(m, lanes, cfg);
-  ASSERT_EQ(got.offsets, ref.offsets);
   EXPECT_GT(ref.offsets.back(), 300);
-  EXPECT_EQ(got.status, ref.status);
-  EXPECT_EQ(got.switches, ref.switches);
-  EXPECT_EQ(got.final_state, ref.final_state);
-  EXPECT_EQ(got.final_eta, ref.final_eta);
-  EXPECT_EQ(got.final_eta_dot, ref.final_eta_dot);
-  EXPECT_EQ(got.approach, ref.approach);
-  EXPECT_EQ(std::memcmp(got.impacts.data(), ref.impacts.data(), ref.impacts.size() * sizeof(ImpactRecord)), 0);
+  expect_results_identical(got, ref);
 }
 
 TEST(SharedLaneLoop, StridedViewEqualsScalarReferenceDouble) { expect_strided_equals_scalar<double>(Precision::Double); }

@@ -1,6 +1,9 @@
 #include "support/lane_fixtures.hpp"
 
+#include <gtest/gtest.h>
+
 #include <complex>
+#include <cstring>
 
 namespace vs::test {
 
@@ -16,6 +19,17 @@ double free_gap_amplitude(const ModalModel& m, double omega_star, double accel, 
 
 std::vector<ImpactRecord> lane_impacts(const LaneResults& r, size_t l) {
   return {r.impacts.begin() + r.offsets[l], r.impacts.begin() + r.offsets[l + 1]};
+}
+
+void expect_results_identical(const LaneResults& got, const LaneResults& ref) {
+  ASSERT_EQ(got.offsets, ref.offsets);
+  EXPECT_EQ(got.status, ref.status);
+  EXPECT_EQ(got.switches, ref.switches);
+  EXPECT_EQ(got.final_state, ref.final_state);
+  EXPECT_EQ(got.final_eta, ref.final_eta);
+  EXPECT_EQ(got.final_eta_dot, ref.final_eta_dot);
+  EXPECT_EQ(got.approach, ref.approach);
+  EXPECT_EQ(std::memcmp(got.impacts.data(), ref.impacts.data(), ref.impacts.size() * sizeof(ImpactRecord)), 0);
 }
 
 } // namespace vs::test

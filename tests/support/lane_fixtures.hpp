@@ -14,4 +14,8 @@ double free_gap_amplitude(const ModalModel& m, double omega_star, double accel, 
 /// The recorded impacts of lane l of a results set.
 std::vector<ImpactRecord> lane_impacts(const LaneResults& r, size_t l);
 
+/// gtest expectations that two results sets are the same bit for bit: impacts, status, switches, final states,
+/// grazing approach.
+void expect_results_identical(const LaneResults& got, const LaneResults& ref);
+
 } // namespace vs::test
