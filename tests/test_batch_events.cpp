@@ -14,7 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -33,24 +35,62 @@ std::vector<LaneSpec> event_lanes(const ModalModel& m) {
   return lanes;
 }
 
-TEST(BatchEvents, EqualThePerLaneHandlerOnEveryTarget) {
-  const ModalModel m = solve_modes(paper2007()).modal();
-  const std::vector<LaneSpec> lanes = event_lanes(m);
+// Whole runs with the batch handler and with the per-lane one on every SIMD target and precision, compared bit for
+// bit: `lanes` of `p` over transient + record periods, at most `per_period` impacts recorded per period. Returns how
+// many lanes of the last run ended with `status`.
+int expect_batch_equals_per_lane(const Params& p, const std::vector<LaneSpec>& lanes, int transient, int record,
+                                 int per_period = 16, int32_t status = kLaneOk) {
+  const ModalModel m = solve_modes(p).modal();
+  int with_status = 0;
   for (Target t : available_targets()) {
     if (t == Target::Scalar) continue;
-    for (Precision p : {Precision::Double, Precision::Float}) {
-      SCOPED_TRACE(testing::Message() << "target " << static_cast<int>(t) << " precision " << static_cast<int>(p));
+    for (Precision prec : {Precision::Double, Precision::Float}) {
+      SCOPED_TRACE(testing::Message() << "target " << static_cast<int>(t) << " precision " << static_cast<int>(prec));
       KernelConfig cfg;
-      cfg.transient = 150;
-      cfg.record = 30;
+      cfg.transient = transient;
+      cfg.record = record;
+      cfg.max_impacts_per_period = per_period;
       LaneResults batch, single;
-      run_lanes(m, lanes, cfg, p, t, batch);
+      run_lanes(m, lanes, cfg, prec, t, batch);
       cfg.batch_events = false;
-      run_lanes(m, lanes, cfg, p, t, single);
-      EXPECT_GT(single.offsets.back(), 1000);
+      run_lanes(m, lanes, cfg, prec, t, single);
+      int64_t switches = 0;
+      for (int64_t s : single.switches) switches += s;
+      EXPECT_GT(switches, 100);
       expect_results_identical(batch, single);
+      with_status = static_cast<int>(std::count(single.status.begin(), single.status.end(), status));
     }
   }
+  return with_status;
+}
+
+TEST(BatchEvents, EqualThePerLaneHandlerOnEveryTarget) {
+  const ModalModel m = solve_modes(paper2007()).modal();
+  expect_batch_equals_per_lane(paper2007(), event_lanes(m), 150, 30);
+}
+
+// One and two modes per state (the shortest mode loops), and a stiff stop at N = 8 where the T-map cycle pumps
+// energy in and lanes end as diverged (status 5), and a recording capacity of one impact per period (overflow).
+TEST(BatchEvents, EqualThePerLaneHandlerAtEdges) {
+  for (int modes : {1, 2}) {
+    SCOPED_TRACE(testing::Message() << "modes " << modes);
+    Params p = paper2007();
+    p.modes = modes;
+    std::vector<LaneSpec> lanes;
+    for (int l = 0; l < 29; ++l) lanes.push_back(LaneSpec{.omega_star = 0.5 + 3.0 * l / 28});
+    expect_batch_equals_per_lane(p, lanes, 80, 20);
+  }
+  Params stiff = paper2007();
+  stiff.contact.k = 1e10;
+  std::vector<LaneSpec> lanes;
+  for (int l = 0; l < 21; ++l) lanes.push_back(LaneSpec{.omega_star = 0.5 + 3.0 * l / 20});
+  {
+    SCOPED_TRACE("stiff");
+    EXPECT_GT(expect_batch_equals_per_lane(stiff, lanes, 60, 10, 16, kLaneDiverged), 0);
+  }
+  SCOPED_TRACE("overflow");
+  const ModalModel m = solve_modes(paper2007()).modal();
+  EXPECT_GT(expect_batch_equals_per_lane(paper2007(), event_lanes(m), 40, 20, 1, kLaneImpactOverflow), 0);
 }
 
 // One SSE2 block (2 lanes in double, close in frequency, touching: they switch in the same steps) taken through the
