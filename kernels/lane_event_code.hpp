@@ -156,6 +156,16 @@ template <class T> VS_HD bool excluded_cubic(const Sample<T>& a, const Sample<T>
   return cubic_max(a.f - noise, a.d, a.dd / 2, J / 6, half) < 0 && cubic_max(b.f - noise, -b.d, b.dd / 2, J / 6, half) < 0;
 }
 
+// A single upward crossing in [a, b] (from f_a <= noise to f_b > noise) when f is increasing or convex throughout:
+// by |f'''| <= J, f'(a + t) >= d_a + dd_a t - J t^2 / 2 and f''(a + t) >= dd_a - J t over the first half, mirrored
+// from b over the second; where either lower bound stays positive on both halves, no second crossing fits.
+template <class T> VS_HD bool single_crossing(const Sample<T>& a, const Sample<T>& b, T J) {
+  const T half = (b.s - a.s) / 2;
+  const bool rising = std::min(a.d, a.d + half * (a.dd - J * half / 2)) > 0 &&
+                      std::min(b.d, b.d - half * (b.dd + J * half / 2)) > 0;
+  return rising || (a.dd - J * half > 0 && b.dd - J * half > 0);
+}
+
 // Root in (a, b) of the quintic Hermite interpolant of f (from f, f', f'' at both ends; no evaluation of f):
 // Newton on the quintic, safeguarded by bisection of the bracket [0, 1] of u (f(a) <= 0 < f(b)).
 template <class T> VS_HD T hermite_root(const Sample<T>& a, const Sample<T>& b) {
@@ -258,7 +268,7 @@ VS_HD Interval classify_interval(const Sample<T>& u, const Sample<T>& w, T M, T 
   if (len <= 0) return Interval::Clear;
   if (w.f > noise) {
     const bool monotone = u.d > 0 && w.d > 0 && u.d + w.d > M * len;
-    return monotone || len <= min_width || last ? Interval::Root : Interval::Split;
+    return monotone || single_crossing(u, w, J) || len <= min_width || last ? Interval::Root : Interval::Split;
   }
   return excluded(u, w, M, noise) || excluded_cubic(u, w, J, noise) || len <= min_width || last ? Interval::Clear
                                                                                                  : Interval::Split;

@@ -1,6 +1,6 @@
 // The event detector's exclusion bounds (kernels/lane_event_code.hpp, kernels/lane_state.hpp): cubic_max against
-// dense sampling of the polynomial, and the per-lane bounds on |f''| and |f'''| (curvature, jerk) against the exact
-// free trajectory of paper-model lanes, sampled densely over several steps.
+// dense sampling of the polynomial, single_crossing against dense sampling of sinusoid sums, and the per-lane bounds
+// on |f''| and |f'''| (curvature, jerk) against the exact free trajectory of paper-model lanes, sampled densely over several steps.
 #include "kernels/kernel_model.hpp"
 #include "kernels/lane_block.hpp"
 #include "kernels/lane_event_code.hpp"
@@ -89,6 +89,48 @@ TEST(EventBounds, CurvatureAndJerkBoundTheExactTrajectory) {
     ++checked;
   }
   EXPECT_EQ(checked, W);
+}
+
+// single_crossing on random sums of three sinusoids (|f'''| <= J = sum |a| w^3) over random intervals whose ends
+// straddle zero: wherever it answers yes, dense sampling finds exactly one upward crossing; it answers yes on many
+// intervals where the endpoint-slope test (f' > 0 at both ends and f'_a + f'_b > M len) cannot decide.
+TEST(EventBounds, SingleCrossingHoldsAgainstDenseSampling) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int accepted = 0, beyond_slope_test = 0, straddling = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    double a[3], w[3], p[3], J = 0, M = 0;
+    for (int j = 0; j < 3; ++j) {
+      a[j] = u(rng), w[j] = 1 + 9 * std::abs(u(rng)), p[j] = 3 * u(rng);
+      J += std::abs(a[j]) * w[j] * w[j] * w[j], M += std::abs(a[j]) * w[j] * w[j];
+    }
+    auto sample = [&](double t) {
+      kernel::detail::Sample<double> s{t, 0, 0, 0};
+      for (int j = 0; j < 3; ++j) {
+        const double ph = w[j] * t + p[j];
+        s.f += a[j] * std::sin(ph), s.d += a[j] * w[j] * std::cos(ph), s.dd -= a[j] * w[j] * w[j] * std::sin(ph);
+      }
+      return s;
+    };
+    const double t0 = 5 * u(rng), len = 0.02 + 1.5 * std::abs(u(rng));
+    const auto lo = sample(t0), hi = sample(t0 + len);
+    if (!(lo.f <= 0 && hi.f > 0)) continue;
+    ++straddling;
+    if (!kernel::detail::single_crossing(lo, hi, J)) continue;
+    ++accepted;
+    beyond_slope_test += !(lo.d > 0 && hi.d > 0 && lo.d + hi.d > M * len);
+    int upward = 0;
+    double prev = lo.f;
+    for (int k = 1; k <= 20000; ++k) {
+      const double f = sample(t0 + len * k / 20000).f;
+      upward += prev <= 0 && f > 0;
+      prev = f;
+    }
+    EXPECT_EQ(upward, 1) << trial;
+  }
+  EXPECT_GT(straddling, 2000);
+  EXPECT_GT(accepted, straddling / 10);
+  EXPECT_GT(beyond_slope_test, accepted / 10);
 }
 
 } // namespace
