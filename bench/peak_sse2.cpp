@@ -3,7 +3,9 @@
 
 namespace vs::bench {
 
-template <class T> double peak_fma_sse2(int64_t rounds) { return fma_chains<T, xsimd::sse2>(rounds); }
+template <class T> double peak_fma_sse2(int64_t rounds) {
+  return fma_chains<T, xsimd::sse2>(rounds);
+}
 
 template double peak_fma_sse2<double>(int64_t);
 template double peak_fma_sse2<float>(int64_t);

@@ -10,8 +10,8 @@ void run_block_avx2(const KernelModel<T>& km, LaneBlock<T>& b, const KernelConfi
 }
 
 template void run_block_avx2(const KernelModel<double>&, LaneBlock<double>&, const KernelConfig&,
-                              const PhaseTable<double>&);
+                             const PhaseTable<double>&);
 template void run_block_avx2(const KernelModel<float>&, LaneBlock<float>&, const KernelConfig&,
-                              const PhaseTable<float>&);
+                             const PhaseTable<float>&);
 
 } // namespace vs::kernel

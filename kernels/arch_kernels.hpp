@@ -6,7 +6,8 @@
 namespace vs::kernel {
 
 /// Runs one block of lanes with the reference scalar loop (block width 1).
-template <class T> void run_block_scalar(const KernelModel<T>&, LaneBlock<T>&, const KernelConfig&, const PhaseTable<T>&);
+template <class T>
+void run_block_scalar(const KernelModel<T>&, LaneBlock<T>&, const KernelConfig&, const PhaseTable<T>&);
 /// Runs one block with SSE2 batches (width 2 double, 4 float).
 template <class T> void run_block_sse2(const KernelModel<T>&, LaneBlock<T>&, const KernelConfig&, const PhaseTable<T>&);
 /// Runs one block with AVX2+FMA batches (width 4 double, 8 float).

@@ -10,10 +10,10 @@ void run_block_scalar(const KernelModel<T>& km, LaneBlock<T>& b, const KernelCon
 }
 
 template void run_block_scalar(const KernelModel<double>&, LaneBlock<double>&, const KernelConfig&,
-                              const PhaseTable<double>&);
+                               const PhaseTable<double>&);
 template void run_block_scalar(const KernelModel<float>&, LaneBlock<float>&, const KernelConfig&,
-                              const PhaseTable<float>&);
+                               const PhaseTable<float>&);
 template void run_block_scalar(const KernelModel<long double>&, LaneBlock<long double>&, const KernelConfig&,
-                              const PhaseTable<long double>&);
+                               const PhaseTable<long double>&);
 
 } // namespace vs::kernel

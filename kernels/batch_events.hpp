@@ -17,12 +17,12 @@ namespace vs::kernel {
 
 /// Scratch of the batch event handler for n modes and W lanes, carved from LaneView::event_scratch.
 template <class T> struct BatchEventBuffers {
-  T *ox, *ov; ///< [mode][lane] each lane's origin: the step start or its last switch
-  T *ex, *ev; ///< [mode][lane] each lane's step-end state
-  T *ax, *av; ///< [mode][lane] the state at the last evaluation
-  T *rx, *rv; ///< [mode][lane] the state at each lane's root
-  T *decay, *angle, *e, *sn, *cs; ///< [mode + 1][lane] exp and sincos arguments and results (slot n: the phase)
-  T *pe, *psn, *pcs; ///< the results of the active lanes packed: [active lane][mode + 1]
+  T *ox, *ov;                           ///< [mode][lane] each lane's origin: the step start or its last switch
+  T *ex, *ev;                           ///< [mode][lane] each lane's step-end state
+  T *ax, *av;                           ///< [mode][lane] the state at the last evaluation
+  T *rx, *rv;                           ///< [mode][lane] the state at each lane's root
+  T *decay, *angle, *e, *sn, *cs;       ///< [mode + 1][lane] exp and sincos arguments and results (slot n: the phase)
+  T *pe, *psn, *pcs;                    ///< the results of the active lanes packed: [active lane][mode + 1]
   T *os, *t, *f, *d, *dd, *sp, *cp, *q; ///< [lane] origin offset, evaluation offset, samples, phase, contact q
 
   /// Number of T the buffers take.
@@ -58,7 +58,9 @@ template <class T, class Arch> struct LaneMath {
   static B load(const T* p) { return B::load_aligned(p); }
   static void store(T* p, const B& v) { v.store_aligned(p); }
   /// The state-1 table where `in1`, the state-0 one elsewhere.
-  static B pick(const M& in1, const T* const* a, size_t at) { return xsimd::select(in1, load(a[1] + at), load(a[0] + at)); }
+  static B pick(const M& in1, const T* const* a, size_t at) {
+    return xsimd::select(in1, load(a[1] + at), load(a[0] + at));
+  }
   /// Lanes whose value in `v` (0 or 1 per lane) is 1.
   static M ones(const int32_t* v) {
     alignas(64) T s[W];
@@ -180,7 +182,8 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const b
 
 // contact_q of every lane's state (x, v) into z.q.
 template <class T, class Arch>
-void contact_q_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* x, const T* v) {
+void contact_q_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* x,
+                     const T* v) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   const B zeta = L::load(b.xi[1]);
@@ -195,7 +198,8 @@ void contact_q_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEv
 
 // The root states of the lanes with found[l] into (rx, rv): the evaluated state (ax, av) carried over steps[l] by
 // taylor_advance where steps[l] != 0 (taylor_state of every such lane at once, without tangents).
-template <class T, class Arch> void taylor_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* steps, const bool* found) {
+template <class T, class Arch>
+void taylor_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* steps, const bool* found) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   constexpr int W = L::W;
@@ -205,7 +209,8 @@ template <class T, class Arch> void taylor_lanes(const LaneView<T>& b, const Bat
   const B two(T(2)), six(T(6));
   for (int i = 0; i < b.n; ++i) {
     const size_t at = static_cast<size_t>(i) * W;
-    const B tz = L::pick(in1, b.two_zw, at), w2 = L::pick(in1, b.w2, at), x = L::load(z.ax + at), v = L::load(z.av + at);
+    const B tz = L::pick(in1, b.two_zw, at), w2 = L::pick(in1, b.w2, at), x = L::load(z.ax + at),
+            v = L::load(z.av + at);
     const B a = -tz * v - w2 * x, j = -tz * a - w2 * v, q = -tz * j - w2 * a;
     alignas(64) T xs[W], vs[W];
     L::store(xs, xsimd::select(move, x + d * (v + d * (a / two + d * j / six)), x));

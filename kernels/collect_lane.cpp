@@ -25,7 +25,8 @@ void size_results(LaneResults& out, int n, int N, const KernelConfig& cfg) {
   out.strobe_state.assign(static_cast<size_t>(n) * ns, 0);
 }
 
-template <class T> void collect_lane(LaneBlock<T>& b, int l, int dst, int N, const KernelConfig& cfg, LaneResults& out) {
+template <class T>
+void collect_lane(LaneBlock<T>& b, int l, int dst, int N, const KernelConfig& cfg, LaneResults& out) {
   const int W = b.W, nt = cfg.tangents, ns = cfg.strobe;
   out.status[dst] = b.status[l];
   out.switches[dst] = b.switches[l];

@@ -14,7 +14,7 @@ struct LaneSpec {
   double omega_star = 1; ///< excitation frequency / omega_1
   double accel = 9.81;   ///< base acceleration amplitude A = e0 omega^2 (m/s^2)
   double xi0 = 0.01, xi1 = 0.01;
-  double c = 0;          ///< clearance (m); < 0 is a preload
+  double c = 0; ///< clearance (m); < 0 is a preload
 };
 
 /// Knobs of the kernel that are the same for every lane of a run.
@@ -28,7 +28,7 @@ struct KernelConfig {
   double root_tolerance = 0; ///< event-time tolerance as a fraction of the step; 0: 4 ulps of the step (full precision)
   int tangents = 0; ///< 0: none; 1: one Benettin vector (largest Lyapunov exponent); 2N: tangent matrix from identity
   int strobe = 0;   ///< stroboscopic states kept per lane: the last `strobe` period boundaries (period detection)
-  bool group_steps = true; ///< SIMD targets take event-free runs of steps in register groups (false: one by one)
+  bool group_steps = true;  ///< SIMD targets take event-free runs of steps in register groups (false: one by one)
   bool batch_events = true; ///< SIMD blocks handle their flagged lanes in lock step (false: one at a time)
 };
 

@@ -23,8 +23,8 @@ template <class T> struct KernelModel {
 
   /// Raw-pointer view for the shared per-lane code.
   ModalView<T> view() const {
-    return {n, {w[0].data(), w[1].data()}, {psi[0].data(), psi[1].data()}, t01.data(), {psi_norm2[0], psi_norm2[1]},
-            impulse_scale};
+    return {n,          {w[0].data(), w[1].data()},   {psi[0].data(), psi[1].data()},
+            t01.data(), {psi_norm2[0], psi_norm2[1]}, impulse_scale};
   }
 };
 

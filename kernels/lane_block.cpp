@@ -13,8 +13,8 @@
 namespace vs::kernel {
 
 template <class T>
-void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const LaneStart* starts, int valid,
-                        int width, const KernelConfig& cfg, bool with_impacts) {
+void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const LaneStart* starts, int valid, int width,
+                        const KernelConfig& cfg, bool with_impacts) {
   W = width;
   n = km.n;
   const size_t nm = static_cast<size_t>(n) * W;
@@ -22,13 +22,14 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   phi_cur.assign(4 * nm, T(0));
   for (int s = 0; s < 2; ++s) {
     phi[s].assign(4 * nm, T(0));
-    for (auto* a : {&P[s], &Q[s], &eta_c[s], &F[s], &zw[s], &wd[s], &zw_wd[s], &inv_wd[s], &w2_wd[s], &two_zw[s], &w2[s]})
+    for (auto* a :
+         {&P[s], &Q[s], &eta_c[s], &F[s], &zw[s], &wd[s], &zw_wd[s], &inv_wd[s], &w2_wd[s], &two_zw[s], &w2[s]})
       a->assign(nm, T(0));
     for (auto* a : {&gs[s], &gc[s], &g0[s], &xi[s]}) a->assign(W, T(0));
   }
   approach.assign(W, std::numeric_limits<T>::infinity());
-  for (auto* a : {&gs_cur, &gc_cur, &g0_cur, &sigma_cur, &margin, &fprev, &curvature, &jerk, &noise, &omega, &h, &sin_in, &cos_in,
-                  &q_in})
+  for (auto* a : {&gs_cur, &gc_cur, &g0_cur, &sigma_cur, &margin, &fprev, &curvature, &jerk, &noise, &omega, &h,
+                  &sin_in, &cos_in, &q_in})
     a->assign(W, T(0));
   h_exact.assign(W, 0);
   state.assign(W, 0);
@@ -156,7 +157,8 @@ template <class T> LaneView<T> LaneBlock<T>::view() {
   v.sin_in = sin_in.data(), v.cos_in = cos_in.data(), v.q_in = q_in.data();
   v.impacts = impacts.data(), v.capacity = capacity;
   v.periods = periods, v.transient = transient, v.record = record, v.strobe = strobe;
-  v.lyap_blocks = lyap_blocks.data(), v.strobe_ring = strobe_ring.data(), v.strobe_ring_state = strobe_ring_state.data();
+  v.lyap_blocks = lyap_blocks.data(), v.strobe_ring = strobe_ring.data(),
+  v.strobe_ring_state = strobe_ring_state.data();
   v.on_switch = on_switch, v.switch_ctx = switch_ctx, v.exp_sincos = exp_sincos;
   v.event_scratch = event_scratch.data();
   v.safety = safety, v.resolution = resolution, v.root_tolerance = root_tolerance;

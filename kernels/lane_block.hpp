@@ -39,13 +39,13 @@ template <class T> struct LaneBlock {
   std::vector<T> tx_scratch, tv_scratch;
   // Per lane, current state: gap = psi.x + gs sin + gc cos + g0; f = sigma g must stay < 0.
   aligned_vector<T> gs_cur, gc_cur, g0_cur, sigma_cur, margin, fprev, curvature, jerk;
-  aligned_vector<T> noise; ///< rounding level of f: crossings by less than this are not events
+  aligned_vector<T> noise;    ///< rounding level of f: crossings by less than this are not events
   aligned_vector<T> approach; ///< smallest |g| at a turning point without a switch, over the record (grazing)
   // Per lane, per state.
   aligned_vector<T> gs[2], gc[2], g0[2], xi[2];
   // Per lane scalars.
   aligned_vector<T> omega, h;
-  std::vector<double> h_exact;  ///< step in double for event times
+  std::vector<double> h_exact; ///< step in double for event times
   std::vector<int32_t> state, status, count;
   std::vector<int64_t> switches;
   // Open contact: start time, period index, forcing phase and q = sum psi (x' + 2 xi w x) / w^2 at its start.
@@ -56,16 +56,16 @@ template <class T> struct LaneBlock {
   int capacity = 0;
   // Analysis: Lyapunov block sums, stroboscopic ring, final state.
   int periods = 0, transient = 0, record = 0, strobe = 0;
-  std::vector<double> lyap_blocks;             ///< [block][lane] sum of log growth
-  std::vector<double> strobe_ring;             ///< [lane][k][2N], k = period boundary modulo strobe
-  std::vector<int32_t> strobe_ring_state;      ///< [lane][k]
-  SwitchHook on_switch = nullptr; ///< if set, called on every switch of lane 0 (traces)
-  ExpSincosFn<T> exp_sincos = nullptr; ///< the batch exp/sincos of the event code (null: SSE2, the reference)
+  std::vector<double> lyap_blocks;        ///< [block][lane] sum of log growth
+  std::vector<double> strobe_ring;        ///< [lane][k][2N], k = period boundary modulo strobe
+  std::vector<int32_t> strobe_ring_state; ///< [lane][k]
+  SwitchHook on_switch = nullptr;         ///< if set, called on every switch of lane 0 (traces)
+  ExpSincosFn<T> exp_sincos = nullptr;    ///< the batch exp/sincos of the event code (null: SSE2, the reference)
   void* switch_ctx = nullptr;
   aligned_vector<T> event_scratch; ///< buffers of the batch event handler (kernels/batch_events.hpp)
-  double safety = 1;        ///< KernelConfig::safety
-  double resolution = 0;    ///< KernelConfig::graze_resolution
-  double root_tolerance = 0; ///< KernelConfig::root_tolerance
+  double safety = 1;               ///< KernelConfig::safety
+  double resolution = 0;           ///< KernelConfig::graze_resolution
+  double root_tolerance = 0;       ///< KernelConfig::root_tolerance
 
   /// Number of Lyapunov blocks of the record.
   static constexpr int kLyapunovBlocks = LaneView<T>::kLyapunovBlocks;

@@ -153,7 +153,8 @@ template <class T> VS_HD T cubic_max(T c0, T c1, T c2, T c3, T len) {
 // |f'''| <= J. Tighter than `excluded` on short intervals and near a turning point (a graze), where f'' is known.
 template <class T> VS_HD bool excluded_cubic(const Sample<T>& a, const Sample<T>& b, T J, T noise) {
   const T half = (b.s - a.s) / 2;
-  return cubic_max(a.f - noise, a.d, a.dd / 2, J / 6, half) < 0 && cubic_max(b.f - noise, -b.d, b.dd / 2, J / 6, half) < 0;
+  return cubic_max(a.f - noise, a.d, a.dd / 2, J / 6, half) < 0 &&
+         cubic_max(b.f - noise, -b.d, b.dd / 2, J / 6, half) < 0;
 }
 
 // A single upward crossing in [a, b] (from f_a <= noise to f_b > noise) when f is increasing or convex throughout:
@@ -161,8 +162,8 @@ template <class T> VS_HD bool excluded_cubic(const Sample<T>& a, const Sample<T>
 // from b over the second; where either lower bound stays positive on both halves, no second crossing fits.
 template <class T> VS_HD bool single_crossing(const Sample<T>& a, const Sample<T>& b, T J) {
   const T half = (b.s - a.s) / 2;
-  const bool rising = std::min(a.d, a.d + half * (a.dd - J * half / 2)) > 0 &&
-                      std::min(b.d, b.d - half * (b.dd + J * half / 2)) > 0;
+  const bool rising =
+      std::min(a.d, a.d + half * (a.dd - J * half / 2)) > 0 && std::min(b.d, b.d - half * (b.dd + J * half / 2)) > 0;
   return rising || (a.dd - J * half > 0 && b.dd - J * half > 0);
 }
 
@@ -240,7 +241,8 @@ VS_HD Halley halley_step(Sample<T>& lo, Sample<T>& hi, T len, T tol, int it, con
 // evaluated exactly or, once the Halley correction is below 1e-5 of the bracket (where its cubic convergence
 // leaves an error far below rounding), the last exact state carried over that correction by Taylor series.
 template <class T>
-VS_HD T locate_root(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol, LaneState<T>& at) {
+VS_HD T locate_root(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol,
+                    LaneState<T>& at) {
   const T len = hi.s - lo.s;
   T t = hermite_root(lo, hi);
   for (int it = 0;; ++it) {
@@ -271,7 +273,7 @@ VS_HD Interval classify_interval(const Sample<T>& u, const Sample<T>& w, T M, T 
     return monotone || single_crossing(u, w, J) || len <= min_width || last ? Interval::Root : Interval::Split;
   }
   return excluded(u, w, M, noise) || excluded_cubic(u, w, J, noise) || len <= min_width || last ? Interval::Clear
-                                                                                                 : Interval::Split;
+                                                                                                : Interval::Split;
 }
 
 // The crossing search's shortest interval worth splitting, root tolerance and curvature bound for lane l.
@@ -347,13 +349,13 @@ VS_HD void close_contact(const EventLane<T>& lv, T q_out, double tau, T sp, T cp
   const int l = lv.l;
   const T om = b.omega[l];
   const double dur = tau - b.tau_in[l];
-  const double integral = -static_cast<double>(q_out - b.q_in[l]) +
-                          static_cast<double>(b.gs[1][l] * (b.cos_in[l] - cp) / om) +
-                          static_cast<double>(b.gc[1][l] * (sp - b.sin_in[l]) / om) +
-                          static_cast<double>(b.g0[1][l]) * dur;
+  const double integral =
+      -static_cast<double>(q_out - b.q_in[l]) + static_cast<double>(b.gs[1][l] * (b.cos_in[l] - cp) / om) +
+      static_cast<double>(b.gc[1][l] * (sp - b.sin_in[l]) / om) + static_cast<double>(b.g0[1][l]) * dur;
   if (b.period_in[l] >= cfg.transient) {
     if (b.count[l] < b.capacity)
-      b.impacts[static_cast<size_t>(l) * b.capacity + b.count[l]++] = {b.tau_in[l], -lv.km.impulse_scale * integral, dur};
+      b.impacts[static_cast<size_t>(l) * b.capacity + b.count[l]++] = {b.tau_in[l], -lv.km.impulse_scale * integral,
+                                                                       dur};
     else
       b.status[l] = kLaneImpactOverflow;
   }
@@ -396,8 +398,9 @@ VS_HD void switch_state(const EventLane<T>& lv, LaneState<T>& o, int m, int k, c
     etad[i] = o.v[i] + om * (b.P[from][at] * cp - b.Q[from][at] * sp);
     gd_old += km.psi(from, i) * etad[i];
   }
-  // Linear part of the switch map R: d eta+ = P T d eta-, d eta'+ = P T d eta'- + psi_to (psi_from . d eta'-) / |psi_to|^2,
-  // with P the projection that removes psi_to; the map itself adds the affine parts that set g = 0, g' = g'-.
+  // Linear part of the switch map R: d eta+ = P T d eta-, d eta'+ = P T d eta'- + psi_to (psi_from . d eta'-) /
+  // |psi_to|^2, with P the projection that removes psi_to; the map itself adds the affine parts that set g = 0, g' =
+  // g'-.
   const T inv = km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0);
   auto map = [&](const T* a, const T* ad, T* out, T* outd) {
     T r = 0, rv = 0, gd = 0;
@@ -480,7 +483,6 @@ template <class T> VS_HD T turning_max(const EventLane<T>& lv, const LaneState<T
   }
   return best.f;
 }
-
 
 // Whether lane l can take an event step: its status is ok and its state finite and physical (flags it otherwise).
 template <class T> VS_HD bool lane_step_admissible(const LaneView<T>& b, int l) {

@@ -20,8 +20,8 @@ template <class T> PhaseTable<T>::PhaseTable(int steps_per_period) {
 // Flattened: the helpers inline into one function as when they were local to this file (out of line, the sweep
 // ran 5% slower).
 template <class T>
-[[gnu::flatten]] void handle_step(const ModalView<T>& km, const LaneView<T>& b, const PhaseView<T>& ph, int l, int m, int k, bool flip,
-                 const KernelConfig& cfg) {
+[[gnu::flatten]] void handle_step(const ModalView<T>& km, const LaneView<T>& b, const PhaseView<T>& ph, int l, int m,
+                                  int k, bool flip, const KernelConfig& cfg) {
   handle_lane_step(km, b, ph, l, m, k, flip, cfg);
 }
 

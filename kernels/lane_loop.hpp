@@ -43,7 +43,8 @@ VS_HD inline void step_lane(const ModalView<T>& km, const LaneView<T>& b, const 
   const T f = b.sigma_cur[l] * g;
   const T fp = b.fprev[l], mg = b.margin[l];
   b.fprev[l] = f;
-  if (!(f + mg < T(0) && fp + mg < T(0)) && !(std::max(fp, f) + mg < 0)) handle_lane_step(km, b, ph, l, m, k, flip, cfg);
+  if (!(f + mg < T(0) && fp + mg < T(0)) && !(std::max(fp, f) + mg < 0))
+    handle_lane_step(km, b, ph, l, m, k, flip, cfg);
 }
 
 /// Runs lane l through every step of every period (transient + record) in one go; the final state is in the

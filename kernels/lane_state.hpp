@@ -54,7 +54,8 @@ VS_HD void enter_state(const ModalView<T>& km, const LaneView<T>& b, int l, int 
 }
 
 /// eta and eta' of lane l at the excitation phase (sin, cos) from its homogeneous state x, v (mode 0, stride W).
-template <class T> VS_HD void physical(const LaneView<T>& b, int l, const T* x, const T* v, T sp, T cp, T* eta, T* eta_dot) {
+template <class T>
+VS_HD void physical(const LaneView<T>& b, int l, const T* x, const T* v, T sp, T cp, T* eta, T* eta_dot) {
   const int s = b.state[l], W = b.W;
   for (int i = 0; i < b.n; ++i) {
     const size_t at = static_cast<size_t>(i) * W + l;
@@ -81,7 +82,8 @@ VS_HD void period_boundary(const ModalView<T>& km, const LaneView<T>& b, int l, 
     }
     const double norm = std::sqrt(norm2);
     if (m - 1 >= b.transient && norm > 0 && std::isfinite(norm)) {
-      const int blk = static_cast<int>(static_cast<int64_t>(m - 1 - b.transient) * LaneView<T>::kLyapunovBlocks / b.record);
+      const int blk =
+          static_cast<int>(static_cast<int64_t>(m - 1 - b.transient) * LaneView<T>::kLyapunovBlocks / b.record);
       b.lyap_blocks[static_cast<size_t>(blk) * W + l] += std::log(norm);
     }
     const T inv = norm > 0 && std::isfinite(norm) ? static_cast<T>(1 / norm) : T(1);

@@ -17,8 +17,8 @@ template <class T> struct ModalView {
   T psi_norm2[2] = {0, 0};
   double impulse_scale = 0;
 
-  VS_HD T w(int s, int i) const { return ro_load(w_[s] + i); }       ///< omega_i / omega_1 in state s
-  VS_HD T psi(int s, int i) const { return ro_load(psi_[s] + i); }   ///< contact influence psi_i in state s
+  VS_HD T w(int s, int i) const { return ro_load(w_[s] + i); }          ///< omega_i / omega_1 in state s
+  VS_HD T psi(int s, int i) const { return ro_load(psi_[s] + i); }      ///< contact influence psi_i in state s
   VS_HD T t01(int p, int q) const { return ro_load(t01_ + p * n + q); } ///< T01(p, q)
 };
 
@@ -42,12 +42,12 @@ template <class T> using ExpSincosFn = void (*)(T* decay, T* angle, int n, T* e,
 template <class T> struct LaneView {
   int W = 0, n = 0;
   T *xa = nullptr, *va = nullptr, *xb = nullptr, *vb = nullptr; ///< homogeneous state, double-buffered
-  T *phi_cur = nullptr, *psi_cur = nullptr;                      ///< current state's step propagator and psi
+  T *phi_cur = nullptr, *psi_cur = nullptr;                     ///< current state's step propagator and psi
   const T *phi[2] = {}, *P[2] = {}, *Q[2] = {}, *eta_c[2] = {}, *F[2] = {};
   const T *zw[2] = {}, *wd[2] = {}, *zw_wd[2] = {}, *inv_wd[2] = {}, *w2_wd[2] = {}, *two_zw[2] = {}, *w2[2] = {};
-  int nt = 0;                                                    ///< tangent vectors
+  int nt = 0; ///< tangent vectors
   T *txa = nullptr, *tva = nullptr, *txb = nullptr, *tvb = nullptr;
-  T *tx_scratch = nullptr, *tv_scratch = nullptr;                ///< [j][mode] of the lane being handled
+  T *tx_scratch = nullptr, *tv_scratch = nullptr; ///< [j][mode] of the lane being handled
   T *gs_cur = nullptr, *gc_cur = nullptr, *g0_cur = nullptr, *sigma_cur = nullptr;
   T *margin = nullptr, *fprev = nullptr, *curvature = nullptr, *noise = nullptr, *approach = nullptr;
   T* jerk = nullptr; ///< bound on |f'''| for the rest of the segment (curvature: on |f''|)
@@ -62,13 +62,13 @@ template <class T> struct LaneView {
   ImpactRecord* impacts = nullptr; ///< lane l: [l * capacity, l * capacity + count[l])
   int capacity = 0;
   int periods = 0, transient = 0, record = 0, strobe = 0;
-  double* lyap_blocks = nullptr;       ///< [block][lane]
-  double* strobe_ring = nullptr;       ///< [lane][k][2N]
+  double* lyap_blocks = nullptr;        ///< [block][lane]
+  double* strobe_ring = nullptr;        ///< [lane][k][2N]
   int32_t* strobe_ring_state = nullptr; ///< [lane][k]
-  SwitchHook on_switch = nullptr;      ///< host only
-  ExpSincosFn<T> exp_sincos = nullptr; ///< host only: the target's batch exp/sincos (null: SSE2, or the GPU's)
+  SwitchHook on_switch = nullptr;       ///< host only
+  ExpSincosFn<T> exp_sincos = nullptr;  ///< host only: the target's batch exp/sincos (null: SSE2, or the GPU's)
   void* switch_ctx = nullptr;
-  T* event_scratch = nullptr;          ///< host only: the batch event handler's buffers (kernels/batch_events.hpp)
+  T* event_scratch = nullptr; ///< host only: the batch event handler's buffers (kernels/batch_events.hpp)
   double safety = 1, resolution = 0, root_tolerance = 0;
 
   /// Number of Lyapunov blocks of the record.

@@ -19,7 +19,8 @@ namespace vs::kernel {
 /// refresh_bound (kernels/lane_state.hpp) of all W lanes at once from the state x, v ([mode][lane]), or only of the
 /// lanes with only[l] set; the same arithmetic in the same order, so bit-identical to it lane by lane.
 template <class T, class Arch>
-void refresh_bound_batch(const ModalView<T>& km, const LaneView<T>& b, const T* x, const T* v, const bool* only = nullptr) {
+void refresh_bound_batch(const ModalView<T>& km, const LaneView<T>& b, const T* x, const T* v,
+                         const bool* only = nullptr) {
   using B = xsimd::batch<T, Arch>;
   struct V {
     static B load(const T* p) { return B::load_aligned(p); }

@@ -2,8 +2,8 @@
 #include "kernels/arch_kernels.hpp"
 #include "kernels/collect_lane.hpp"
 #include "kernels/exp_sincos_host.hpp"
-#include "model/modal_model.hpp"
 #include "kernels/kernel_api.hpp"
+#include "model/modal_model.hpp"
 #include "model/params.hpp"
 
 #include <xsimd/xsimd.hpp>
@@ -29,8 +29,9 @@ bool cpu_has(Target t) {
   return false;
 }
 
-template <class T> using BlockFn = void (*)(const kernel::KernelModel<T>&, kernel::LaneBlock<T>&,
-                                             const KernelConfig&, const kernel::PhaseTable<T>&);
+template <class T>
+using BlockFn = void (*)(const kernel::KernelModel<T>&, kernel::LaneBlock<T>&, const KernelConfig&,
+                         const kernel::PhaseTable<T>&);
 
 template <class T> BlockFn<T> block_function(Target t) {
   if constexpr (std::is_same_v<T, long double>) {
@@ -65,8 +66,9 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
   const kernel::KernelModel<T> km = kernel::make_kernel_model<T>(model);
   const kernel::PhaseTable<T> ph(cfg.steps_per_period);
   const int n = static_cast<int>(lanes.size());
-  const int W = std::is_same_v<T, long double> ? 1
-                : batch_width(target, std::is_same_v<T, float> ? Precision::Float : Precision::Double);
+  const int W = std::is_same_v<T, long double>
+                    ? 1
+                    : batch_width(target, std::is_same_v<T, float> ? Precision::Float : Precision::Double);
   const int full = n / W, blocks = full + (n % W);
   std::vector<std::vector<ImpactRecord>> per_lane(n);
   const int N = model.modes;
@@ -107,7 +109,9 @@ std::vector<Target> available_targets() {
   return t;
 }
 
-Target best_target() { return available_targets().back(); }
+Target best_target() {
+  return available_targets().back();
+}
 
 int batch_width(Target target, Precision precision) {
   if (precision == Precision::LongDouble) return 1;

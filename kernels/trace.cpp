@@ -21,7 +21,8 @@ struct Sampler {
     if (m < cfg.transient) return;
     const int s = b.state[0], n = b.n, spp = cfg.steps_per_period;
     const double tau = (static_cast<double>(m) * spp + k + 1) * b.h_exact[0];
-    const double ph = 2 * std::numbers::pi * ((k + 1) % spp) / spp, sp = std::sin(ph), cp = std::cos(ph), om = b.omega[0];
+    const double ph = 2 * std::numbers::pi * ((k + 1) % spp) / spp, sp = std::sin(ph), cp = std::cos(ph),
+                 om = b.omega[0];
     const double* x = b.x_written(flip);
     const double* v = b.v_written(flip);
     double y = 0, th = 0, g = clearance;
@@ -57,7 +58,8 @@ Trace run_trace(const ModalModel& model, const LaneSpec& lane, const KernelConfi
   b.switch_ctx = &log;
   Trace tr;
   const double w = lane.omega_star * model.omega1;
-  kernel::run_block<double, kernel::ScalarArch>(km, b, cfg, ph, Sampler{model, cfg, tr, lane.accel / (w * w) / model.L, lane.c});
+  kernel::run_block<double, kernel::ScalarArch>(km, b, cfg, ph,
+                                                Sampler{model, cfg, tr, lane.accel / (w * w) / model.L, lane.c});
   for (const auto& s : log) {
     tr.switch_time_star.push_back(s.time_star);
     tr.switch_to.push_back(s.to);

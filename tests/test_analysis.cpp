@@ -76,16 +76,14 @@ Analyzed analyze(const System& s, const std::vector<double>& omega, int transien
   const std::atomic<bool> stop{false};
   r.run = run_sweep(s.model, r.lanes, r.spec, stop, nullptr);
   EXPECT_TRUE(r.run.complete);
-  for (size_t l = 0; l < omega.size(); ++l)
-    EXPECT_EQ(r.run.lanes.status[l], kLaneOk) << "omega* = " << omega[l];
+  for (size_t l = 0; l < omega.size(); ++l) EXPECT_EQ(r.run.lanes.status[l], kLaneOk) << "omega* = " << omega[l];
   r.a = analyze_lanes(s.model, r.lanes, r.spec, r.run, ac);
   return r;
 }
 
 std::vector<double> linspace(double lo, double hi, int n) {
   std::vector<double> w(n);
-  for (int i = 0; i < n; ++i)
-    w[i] = n == 1 ? lo : lo + (hi - lo) * i / (n - 1);
+  for (int i = 0; i < n; ++i) w[i] = n == 1 ? lo : lo + (hi - lo) * i / (n - 1);
   return w;
 }
 
@@ -118,8 +116,7 @@ LaneStart strobe_start(const LaneResults& r, size_t l, int strobe, int k, int n)
 Eigen::VectorXd energy_weights(const ModalModel& m, int s) {
   const int n = m.modes;
   Eigen::VectorXd w = Eigen::VectorXd::Ones(2 * n);
-  for (int i = 0; i < n; ++i)
-    w(i) = m.state[s].omega[i] / m.omega1;
+  for (int i = 0; i < n; ++i) w(i) = m.state[s].omega[i] / m.omega1;
   return w;
 }
 
@@ -143,8 +140,8 @@ double energy_norm(const ModalModel& m, const LaneStart& s) {
 // Central differences of the nonlinear map "start -> state after `periods` periods" (2N x 2N on (eta, eta')):
 // column j from +-h_j on component j, h_j = rel |start| / w_j (energy norm), on the scalar reference path.
 // Every perturbed run must end in contact state end_state: the difference is taken in one modal basis.
-Eigen::MatrixXd finite_difference_map(const ModalModel& m, const LaneSpec& lane, const LaneStart& start,
-                                      int periods, double rel, int end_state) {
+Eigen::MatrixXd finite_difference_map(const ModalModel& m, const LaneSpec& lane, const LaneStart& start, int periods,
+                                      double rel, int end_state) {
   const int n = m.modes;
   const Eigen::VectorXd w = energy_weights(m, start.state);
   const double size = energy_norm(m, start);
@@ -162,8 +159,7 @@ Eigen::MatrixXd finite_difference_map(const ModalModel& m, const LaneSpec& lane,
   cfg.transient = 0;
   cfg.record = periods;
   LaneResults r;
-  run_lanes(m, std::vector<LaneSpec>(starts.size(), lane), cfg, Precision::Double, Target::Scalar, r,
-            &starts);
+  run_lanes(m, std::vector<LaneSpec>(starts.size(), lane), cfg, Precision::Double, Target::Scalar, r, &starts);
   Eigen::MatrixXd F(2 * n, 2 * n);
   for (int j = 0; j < 2 * n; ++j) {
     const size_t a = 2 * j, b = 2 * j + 1;
@@ -183,8 +179,7 @@ Eigen::MatrixXd finite_difference_map(const ModalModel& m, const LaneSpec& lane,
 Eigen::MatrixXd tangent_matrix(const LaneResults& r, size_t l, int n) {
   Eigen::MatrixXd M(2 * n, 2 * n);
   for (int j = 0; j < 2 * n; ++j)
-    for (int i = 0; i < 2 * n; ++i)
-      M(i, j) = r.tangent[(l * 2 * n + j) * 2 * n + i];
+    for (int i = 0; i < 2 * n; ++i) M(i, j) = r.tangent[(l * 2 * n + j) * 2 * n + i];
   return M;
 }
 
@@ -193,8 +188,7 @@ std::complex<double> top_eigenvalue(const Eigen::MatrixXd& M) {
   const Eigen::VectorXcd mu = Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
   int top = 0;
   for (int i = 1; i < mu.size(); ++i)
-    if (std::abs(mu(i)) > std::abs(mu(top)))
-      top = i;
+    if (std::abs(mu(i)) > std::abs(mu(top))) top = i;
   return mu(top);
 }
 
@@ -202,15 +196,12 @@ double relative_error(const Eigen::MatrixXd& got, const Eigen::MatrixXd& want) {
   return (got - want).norm() / want.norm();
 }
 
-
 // Largest mismatch, over the recorded impacts, of "impact k + shift is impact k, `periods` periods later"
 // (times and durations in units of T*, impulses relative to the largest); 1 with too few impacts.
 double recurrence_mismatch(const std::vector<ImpactRecord>& imp, int shift, int periods, double T) {
-  if (static_cast<int>(imp.size()) <= shift)
-    return 1;
+  if (static_cast<int>(imp.size()) <= shift) return 1;
   double scale = 0, worst = 0;
-  for (const auto& r : imp)
-    scale = std::max(scale, std::abs(r.impulse_star));
+  for (const auto& r : imp) scale = std::max(scale, std::abs(r.impulse_star));
   for (size_t k = 0; k + shift < imp.size(); ++k) {
     worst = std::max(worst, std::abs(imp[k + shift].time_star - imp[k].time_star - periods * T) / T);
     worst = std::max(worst, std::abs(imp[k + shift].impulse_star - imp[k].impulse_star) / scale);
@@ -224,11 +215,9 @@ double recurrence_mismatch(const std::vector<ImpactRecord>& imp, int shift, int 
 int single_change(const std::vector<LaneAnalysis>& a, int p_lo, int p_hi) {
   int change = -1;
   for (size_t l = 0; l < a.size(); ++l) {
-    if (a[l].period != p_lo && a[l].period != p_hi)
-      return -1;
+    if (a[l].period != p_lo && a[l].period != p_hi) return -1;
     if (l > 0 && a[l].period != a[l - 1].period) {
-      if (change >= 0 || a[l - 1].period != p_lo)
-        return -1;
+      if (change >= 0 || a[l - 1].period != p_lo) return -1;
       change = static_cast<int>(l);
     }
   }
@@ -257,8 +246,7 @@ TEST(AnalysisPaper, ClassesAtThePaperFrequencies) {
                                   {2.30, 2, 2, kLabelPeriodic, "P-2, 2 impacts"},
                                   {2.40, 2, 1, kLabelHarmonic, "n = 2 harmonic"}};
   std::vector<double> omega;
-  for (const auto& w : want)
-    omega.push_back(w.omega);
+  for (const auto& w : want) omega.push_back(w.omega);
   const Analyzed r = analyze(s, omega, kPaperTransient, kPaperRecord);
   for (size_t l = 0; l < want.size(); ++l) {
     const LaneAnalysis& a = r.a[l];
@@ -299,8 +287,7 @@ TEST(AnalysisPaper, FlipFromPeriodOneToTwo) {
     }
   }
   EXPECT_LT(std::cos(coarse.a[c0 - 1].floquet_arg), 0) << "real part of the last P-1 multiplier";
-  for (size_t l = c0; l < coarse.a.size(); ++l)
-    EXPECT_EQ(coarse.a[l].impacts_per_cycle, 2);
+  for (size_t l = c0; l < coarse.a.size(); ++l) EXPECT_EQ(coarse.a[l].impacts_per_cycle, 2);
   const double lo1 = coarse.spec.omega_star[c0 - 1], hi1 = coarse.spec.omega_star[c0];
 
   const Analyzed fine = analyze(s, linspace(lo1, hi1, 21), kPaperTransient, kPaperRecord);
@@ -317,9 +304,9 @@ TEST(AnalysisPaper, FlipFromPeriodOneToTwo) {
   std::printf("[flip] omega* 2.2: |mu| %.6f arg %.4f; last P-1 at %.6f: |mu| %.6f arg %.6f flag %d; first "
               "P-2 at %.6f: "
               "|mu| %.6f arg %.4f flag %d\n",
-              far.floquet_max, far.floquet_arg, finest.spec.omega_star[c2 - 1], last.floquet_max,
-              last.floquet_arg, last.bifurcation, finest.spec.omega_star[c2], finest.a[c2].floquet_max,
-              finest.a[c2].floquet_arg, finest.a[c2].bifurcation);
+              far.floquet_max, far.floquet_arg, finest.spec.omega_star[c2 - 1], last.floquet_max, last.floquet_arg,
+              last.bifurcation, finest.spec.omega_star[c2], finest.a[c2].floquet_max, finest.a[c2].floquet_arg,
+              finest.a[c2].bifurcation);
   // Near the flip the P-1 multiplier is real, negative, and much closer to -1 than far from it.
   EXPECT_NEAR(std::abs(last.floquet_arg), kPi, 1e-9);
   EXPECT_NEAR(std::abs(prev.floquet_arg), kPi, 1e-9);
@@ -338,9 +325,8 @@ TEST(AnalysisPaper, FlipFromPeriodOneToTwo) {
   const double w1 = finest.spec.omega_star[c2 - 2], w2 = finest.spec.omega_star[c2 - 1];
   const double predicted = w2 + (1 - last.floquet_max) * (w2 - w1) / (last.floquet_max - prev.floquet_max);
   const double detected = 0.5 * (finest.spec.omega_star[c2 - 1] + finest.spec.omega_star[c2]);
-  std::printf(
-      "[flip] period changes at omega* = %.6f; multiplier reaches -1 at %.6f (linear extrapolation)\n",
-      detected, predicted);
+  std::printf("[flip] period changes at omega* = %.6f; multiplier reaches -1 at %.6f (linear extrapolation)\n",
+              detected, predicted);
   EXPECT_GT(detected, 2.2);
   EXPECT_LT(detected, 2.35);
   EXPECT_NEAR(predicted, detected, 1e-3);
@@ -358,8 +344,8 @@ TEST(AnalysisPaper, FlipFromPeriodOneToTwo) {
 // --- 2. Periodic lanes: Floquet against finite differences of the stroboscopic map
 // ---------------------------------
 
-void expect_floquet_matches_finite_differences(const System& s, const std::vector<double>& omega,
-                                               int transient, int record) {
+void expect_floquet_matches_finite_differences(const System& s, const std::vector<double>& omega, int transient,
+                                               int record) {
   const int n = s.model.modes;
   const Analyzed r = analyze(s, omega, transient, record);
   for (size_t l = 0; l < omega.size(); ++l) {
@@ -385,11 +371,10 @@ void expect_floquet_matches_finite_differences(const System& s, const std::vecto
     EXPECT_NEAR(mu_m.real(), mu_f.real(), 1e-4);
     EXPECT_NEAR(std::abs(a.floquet_arg), std::abs(std::arg(mu_f)), 1e-3);
     EXPECT_NEAR(a.lyapunov, lambda_f, 1e-6);
-    std::printf(
-        "[floquet] omega* %.4f P-%d: |mu| %.10f (fd %.10f) arg %.4f, lyapunov %.6f, Benettin %.6f +- %.2g, "
-        "|M - FD| / |M| %.1e\n",
-        omega[l], p, std::abs(mu_m), std::abs(mu_f), a.floquet_arg, a.lyapunov, a.lyapunov_benettin, ben_err,
-        err);
+    std::printf("[floquet] omega* %.4f P-%d: |mu| %.10f (fd %.10f) arg %.4f, lyapunov %.6f, Benettin %.6f +- %.2g, "
+                "|M - FD| / |M| %.1e\n",
+                omega[l], p, std::abs(mu_m), std::abs(mu_f), a.floquet_arg, a.lyapunov, a.lyapunov_benettin, ben_err,
+                err);
   }
 }
 
@@ -401,15 +386,14 @@ TEST(AnalysisFloquet, PaperPeriodicLanesMatchFiniteDifferences) {
 
 TEST(AnalysisFloquet, StiffPeriodicLanesMatchFiniteDifferences) {
   // Paper k* = 3e5 around its chaotic band: P-1, P-2, P-4 (4 impacts) and P-8 (7 impacts).
-  expect_floquet_matches_finite_differences(stiff_setup(8), {2.50, 2.60, 2.775, 2.80}, kStiffTransient,
-                                            kStiffRecord);
+  expect_floquet_matches_finite_differences(stiff_setup(8), {2.50, 2.60, 2.775, 2.80}, kStiffTransient, kStiffRecord);
 }
 
 // --- 3. The tangent map through impacts and releases against finite differences of the nonlinear map
 // ----------------
 
-void expect_tangent_matches_finite_differences(const System& s, const std::vector<double>& omega,
-                                               int transient, int horizon) {
+void expect_tangent_matches_finite_differences(const System& s, const std::vector<double>& omega, int transient,
+                                               int horizon) {
   const int n = s.model.modes;
   const std::vector<LaneSpec> lanes = lanes_for(s.params, s.model.omega1, omega);
   KernelConfig settle;
@@ -418,8 +402,7 @@ void expect_tangent_matches_finite_differences(const System& s, const std::vecto
   LaneResults settled;
   run_lanes(s.model, lanes, settle, Precision::Double, Target::Scalar, settled);
   std::vector<LaneStart> starts;
-  for (size_t l = 0; l < lanes.size(); ++l)
-    starts.push_back(final_start(settled, l, n));
+  for (size_t l = 0; l < lanes.size(); ++l) starts.push_back(final_start(settled, l, n));
   // All lanes in one call on the best target: full SIMD batches and the scalar tail.
   KernelConfig cfg;
   cfg.transient = 0;
@@ -430,16 +413,14 @@ void expect_tangent_matches_finite_differences(const System& s, const std::vecto
   double worst = 0;
   int64_t fewest = -1, in_contact = 0;
   for (size_t l = 0; l < lanes.size(); ++l) {
-    SCOPED_TRACE(testing::Message() << "N = " << n << ", omega* = " << omega[l] << ", " << horizon
-                                    << " period(s)");
+    SCOPED_TRACE(testing::Message() << "N = " << n << ", omega* = " << omega[l] << ", " << horizon << " period(s)");
     ASSERT_EQ(r.status[l], kLaneOk);
     // The horizon must hold at least one impact and one release.
     EXPECT_GE(r.switches[l], 2);
     fewest = fewest < 0 ? r.switches[l] : std::min(fewest, r.switches[l]);
     in_contact += starts[l].state;
     const Eigen::MatrixXd M = tangent_matrix(r, l, n);
-    const Eigen::MatrixXd F =
-        finite_difference_map(s.model, lanes[l], starts[l], horizon, 1e-5, r.final_state[l]);
+    const Eigen::MatrixXd F = finite_difference_map(s.model, lanes[l], starts[l], horizon, 1e-5, r.final_state[l]);
     const double err = relative_error(M, F);
     EXPECT_LT(err, 1e-6);
     worst = std::max(worst, err);
@@ -500,12 +481,10 @@ TEST(AnalysisChaos, PositiveExponentMatchesTwinSeparation) {
     starts.push_back(ref);
     for (int d = 0; d < dirs; ++d) {
       Eigen::VectorXd v(2 * n);
-      for (int i = 0; i < 2 * n; ++i)
-        v(i) = normal(rng);
+      for (int i = 0; i < 2 * n; ++i) v(i) = normal(rng);
       v *= 1e-10 * energy_norm(s.model, ref) / v.norm();
       LaneStart twin = ref;
-      for (int i = 0; i < n; ++i)
-        twin.eta[i] += v(i) / w(i), twin.eta_dot[i] += v(n + i);
+      for (int i = 0; i < n; ++i) twin.eta[i] += v(i) / w(i), twin.eta_dot[i] += v(n + i);
       starts.push_back(twin);
     }
   }
@@ -514,8 +493,8 @@ TEST(AnalysisChaos, PositiveExponentMatchesTwinSeparation) {
   cfg.record = horizon;
   cfg.strobe = horizon; // every period boundary
   LaneResults out;
-  run_lanes(s.model, std::vector<LaneSpec>(starts.size(), r.lanes[0]), cfg, Precision::Double, best_target(),
-            out, &starts);
+  run_lanes(s.model, std::vector<LaneSpec>(starts.size(), r.lanes[0]), cfg, Precision::Double, best_target(), out,
+            &starts);
   std::vector<double> t, mean_log;
   bool started = false;
   for (int k = 0; k < horizon; ++k) {
@@ -525,8 +504,7 @@ TEST(AnalysisChaos, PositiveExponentMatchesTwinSeparation) {
       for (int d = 1; d <= dirs; ++d) {
         const size_t ref = q * (dirs + 1), twin = ref + d;
         const int st = out.strobe_state[ref * horizon + k];
-        if (out.strobe_state[twin * horizon + k] != st)
-          continue; // one in contact, one not: different bases
+        if (out.strobe_state[twin * horizon + k] != st) continue; // one in contact, one not: different bases
         const double sep = energy_distance(s.model, st, out.strobe.data() + (twin * horizon + k) * 2 * n,
                                            out.strobe.data() + (ref * horizon + k) * 2 * n);
         sum += std::log(sep / amplitude);
@@ -534,20 +512,15 @@ TEST(AnalysisChaos, PositiveExponentMatchesTwinSeparation) {
       }
     ASSERT_GT(count, refs * dirs / 2) << "period " << k + 1;
     const double m = sum / count;
-    if (m > std::log(1e-3))
-      break;
-    if (m > std::log(1e-8))
-      started = true;
-    if (started)
-      t.push_back((k + 1) * T), mean_log.push_back(m);
+    if (m > std::log(1e-3)) break;
+    if (m > std::log(1e-8)) started = true;
+    if (started) t.push_back((k + 1) * T), mean_log.push_back(m);
   }
   ASSERT_GE(t.size(), 20u) << "too few periods in the linear range";
   double mt = 0, ml = 0;
-  for (size_t i = 0; i < t.size(); ++i)
-    mt += t[i] / t.size(), ml += mean_log[i] / t.size();
+  for (size_t i = 0; i < t.size(); ++i) mt += t[i] / t.size(), ml += mean_log[i] / t.size();
   double sxy = 0, sxx = 0;
-  for (size_t i = 0; i < t.size(); ++i)
-    sxy += (t[i] - mt) * (mean_log[i] - ml), sxx += (t[i] - mt) * (t[i] - mt);
+  for (size_t i = 0; i < t.size(); ++i) sxy += (t[i] - mt) * (mean_log[i] - ml), sxx += (t[i] - mt) * (t[i] - mt);
   const double slope = sxy / sxx;
   std::printf("[chaos] omega* %.2f: Benettin %.4f +- %.4f; twin separation slope %.4f over t* %.1f..%.1f "
               "(%zu periods)\n",
@@ -569,8 +542,8 @@ void expect_independent(const System& s, double lo, double hi, int transient, in
   int periodic = 0, chaotic = 0;
   for (size_t l = 0; l < omega.size(); ++l) {
     const LaneAnalysis &x = scalar.a[l], &y = best2.a[l];
-    SCOPED_TRACE(testing::Message() << "omega* = " << omega[l] << ": " << x.label << " ("
-                                    << target_name(best_target()) << " vs scalar)");
+    SCOPED_TRACE(testing::Message() << "omega* = " << omega[l] << ": " << x.label << " (" << target_name(best_target())
+                                    << " vs scalar)");
     EXPECT_EQ(y.period, x.period);
     EXPECT_EQ(y.impacts_per_cycle, x.impacts_per_cycle);
     EXPECT_EQ(y.label_code, x.label_code);
@@ -580,8 +553,7 @@ void expect_independent(const System& s, double lo, double hi, int transient, in
       ++periodic;
       EXPECT_NEAR(y.lyapunov, x.lyapunov, 1e-10);
       EXPECT_NEAR(y.floquet_max, x.floquet_max, 1e-10);
-    } else if (x.label_code ==
-               kLabelChaotic) { // rounding differences grow: the estimates agree statistically
+    } else if (x.label_code == kLabelChaotic) { // rounding differences grow: the estimates agree statistically
       ++chaotic;
       EXPECT_NEAR(y.lyapunov, x.lyapunov, 4 * std::hypot(x.lyapunov_err, y.lyapunov_err));
     }
@@ -599,9 +571,8 @@ void expect_independent(const System& s, double lo, double hi, int transient, in
       EXPECT_EQ(u.floquet_arg, v.floquet_arg);
     }
   }
-  std::printf("[independence] omega* %.3f..%.3f: %d periodic, %d chaotic of 13 lanes (%s, batch %d)\n", lo,
-              hi, periodic, chaotic, target_name(best_target()).c_str(),
-              batch_width(best_target(), Precision::Double));
+  std::printf("[independence] omega* %.3f..%.3f: %d periodic, %d chaotic of 13 lanes (%s, batch %d)\n", lo, hi,
+              periodic, chaotic, target_name(best_target()).c_str(), batch_width(best_target(), Precision::Double));
 }
 
 TEST(AnalysisIndependence, PaperBandOnEveryTargetAndThreadCount) {

@@ -80,8 +80,8 @@ TEST(ModeSelection, CandidatesAndPilot) {
 }
 
 // Fig. 6's first peak pair (1.70, 1.84): N = 4 moves it, larger N agree. The chosen N, decided on 16 pilot
-// frequencies, matches a 32-mode model within tol on the 48 other frequencies of the grid; the next smaller candidate does not
-// match it on the pilot.
+// frequencies, matches a 32-mode model within tol on the 48 other frequencies of the grid; the next smaller candidate
+// does not match it on the pilot.
 TEST(ModeSelection, ChosenCountMeetsTolOnHeldOutFrequencies) {
   const Params p = fig6(32);
   const ModalModel full = solve_modes(p).modal();
@@ -112,7 +112,8 @@ TEST(ModeSelection, ChosenCountMeetsTolOnHeldOutFrequencies) {
   const LaneResults got = run_modes(full, sel.chosen, p, held_out, 600, 32);
   std::vector<bool> periodic;
   for (size_t l = 0; l < held_out.size(); ++l)
-    periodic.push_back(ref.status[l] == kLaneOk && detect_period(truncate_modes(full, 32), ref, static_cast<int>(l), 128, steady) > 0);
+    periodic.push_back(ref.status[l] == kLaneOk &&
+                       detect_period(truncate_modes(full, 32), ref, static_cast<int>(l), 128, steady) > 0);
   ASSERT_GT(std::count(periodic.begin(), periodic.end(), true), 30);
   EXPECT_LE(band_error(peaks_of(got), peaks_of(ref), periodic), cfg.tol);
   // Minimal: the next smaller candidate misses tol on the pilot against the 32-mode model.
@@ -167,8 +168,8 @@ TEST(PrecisionSelection, AutoAgainstTheAllDoubleRun) {
   EXPECT_LT(floats, static_cast<long>(lanes.size()));
   int chaotic = 0, checked = 0;
   for (size_t l = 0; l < lanes.size(); ++l) {
-    const bool is_chaotic = dbl.lanes.lyapunov[l] > ac.chaos_sigma * dbl.lanes.lyapunov_err[l] &&
-                            dbl.lanes.lyapunov[l] > ac.chaos_floor;
+    const bool is_chaotic =
+        dbl.lanes.lyapunov[l] > ac.chaos_sigma * dbl.lanes.lyapunov_err[l] && dbl.lanes.lyapunov[l] > ac.chaos_floor;
     chaotic += is_chaotic;
     const int64_t n0 = got.lanes.offsets[l], n1 = got.lanes.offsets[l + 1];
     if (is_chaotic) {
@@ -182,8 +183,8 @@ TEST(PrecisionSelection, AutoAgainstTheAllDoubleRun) {
       }
       continue;
     }
-    const bool sample = std::find(sel.sample_lane.begin(), sel.sample_lane.end(), static_cast<int64_t>(l)) !=
-                        sel.sample_lane.end();
+    const bool sample =
+        std::find(sel.sample_lane.begin(), sel.sample_lane.end(), static_cast<int64_t>(l)) != sel.sample_lane.end();
     // The analysis sees the same period in the float lane as in the double one.
     const int period = detect_period(mm, dbl.lanes, static_cast<int>(l), spec.kernel.strobe, ac);
     EXPECT_EQ(detect_period(mm, got.lanes, static_cast<int>(l), spec.kernel.strobe, ac), period) << omega[l];
@@ -192,7 +193,8 @@ TEST(PrecisionSelection, AutoAgainstTheAllDoubleRun) {
     ASSERT_EQ(n1 - n0, dbl.lanes.offsets[l + 1] - dbl.lanes.offsets[l]) << omega[l];
     double scale = 0, diff = 0;
     for (int64_t i = 0; i < n1 - n0; ++i) {
-      const double a = got.lanes.impacts[n0 + i].impulse_star, b = dbl.lanes.impacts[dbl.lanes.offsets[l] + i].impulse_star;
+      const double a = got.lanes.impacts[n0 + i].impulse_star,
+                   b = dbl.lanes.impacts[dbl.lanes.offsets[l] + i].impulse_star;
       scale = std::max(scale, b), diff = std::max(diff, std::abs(a - b));
     }
     EXPECT_LE(diff, cfg.accuracy * scale) << omega[l];

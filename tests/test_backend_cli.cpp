@@ -30,8 +30,8 @@ TEST(CliBackend, CudaWithoutDeviceExitsTwoAndWritesNothing) {
 
 TEST(CliBackend, UnknownBackendIsAUsageError) {
   ScratchDir dir;
-  const RunResult r = run_cli({"sweep", "--preset", "paper2007", "--omega-list", "1.36", "--backend", "opencl",
-                               "--out", dir.file("s.h5"), "--quiet"});
+  const RunResult r = run_cli({"sweep", "--preset", "paper2007", "--omega-list", "1.36", "--backend", "opencl", "--out",
+                               dir.file("s.h5"), "--quiet"});
   EXPECT_EQ(r.exit_code, 2) << r;
   EXPECT_NE(r.err.find("--backend = opencl: must be cpu or cuda"), std::string::npos) << r;
 }
@@ -39,8 +39,8 @@ TEST(CliBackend, UnknownBackendIsAUsageError) {
 TEST(CliBackend, CpuIsTheDefaultAndIsRecorded) {
   ScratchDir dir;
   const std::string out = dir.file("s.h5");
-  const RunResult r = run_cli({"sweep", "--preset", "paper2007", "--omega-list", "1.36", "--transient", "2",
-                               "--record", "2", "--out", out, "--quiet"});
+  const RunResult r = run_cli({"sweep", "--preset", "paper2007", "--omega-list", "1.36", "--transient", "2", "--record",
+                               "2", "--out", out, "--quiet"});
   ASSERT_TRUE(r.ok()) << r;
   H5Reader h(out);
   EXPECT_EQ(h.read_string_attr("/", "backend"), "cpu");

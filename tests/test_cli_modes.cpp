@@ -45,8 +45,7 @@ struct Table {
 // The number that follows `key` in line (e.g. "k_b = "), or NaN if key is absent.
 double number_after(const std::string& line, const std::string& key) {
   const auto at = line.find(key);
-  if (at == std::string::npos)
-    return std::nan("");
+  if (at == std::string::npos) return std::nan("");
   return std::strtod(line.c_str() + at + key.size(), nullptr);
 }
 
@@ -107,8 +106,7 @@ double number(const pt::ptree& node) {
   const std::string& s = node.data();
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0')
-    ADD_FAILURE() << "not a JSON number: '" << s << "'";
+  if (s.empty() || *end != '\0') ADD_FAILURE() << "not a JSON number: '" << s << "'";
   return v;
 }
 
@@ -141,10 +139,8 @@ const pt::ptree& element(const pt::ptree& array, size_t i) {
 void expect_same(const std::vector<double>& got, const std::vector<double>& want, const std::string& what) {
   ASSERT_EQ(got.size(), want.size()) << what;
   double scale = 0;
-  for (double w : want)
-    scale = std::max(scale, std::abs(w));
-  for (size_t i = 0; i < want.size(); ++i)
-    EXPECT_NEAR(got[i], want[i], 1e-14 * scale) << what << "[" << i << "]";
+  for (double w : want) scale = std::max(scale, std::abs(w));
+  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-14 * scale) << what << "[" << i << "]";
 }
 
 void expect_same(const Eigen::MatrixXd& got, const Eigen::MatrixXd& want, const std::string& what) {
@@ -170,8 +166,7 @@ double clamped_guided_pair_stiffness(const Beam& beam) {
 
 std::vector<double> omega_star_of(const ModeSet& ms, int s) {
   std::vector<double> v;
-  for (double w : ms.state[s].omega)
-    v.push_back(w / ms.omega1);
+  for (double w : ms.state[s].omega) v.push_back(w / ms.omega1);
   return v;
 }
 
@@ -237,8 +232,7 @@ TEST(CliModes, ModesOptionSetsRowCount) {
   const ModeSet ms = solve_modes(p);
   for (int s = 0; s < 2; ++s) {
     ASSERT_EQ(t.state[s].size(), 3u) << r;
-    for (int i = 0; i < 3; ++i)
-      EXPECT_NEAR(t.state[s][i].omega_star, ms.state[s].omega[i] / ms.omega1, 1e-8);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(t.state[s][i].omega_star, ms.state[s].omega[i] / ms.omega1, 1e-8);
   }
 }
 
@@ -283,16 +277,13 @@ TEST(CliModes, JsonMatchesLibrary) {
   for (size_t p_row = 0; p_row < n; ++p_row) {
     const std::vector<double> row = numbers(element(T, p_row));
     ASSERT_EQ(row.size(), n) << "T01 row " << p_row;
-    for (size_t q = 0; q < n; ++q)
-      T01(static_cast<Eigen::Index>(p_row), static_cast<Eigen::Index>(q)) = row[q];
+    for (size_t q = 0; q < n; ++q) T01(static_cast<Eigen::Index>(p_row), static_cast<Eigen::Index>(q)) = row[q];
   }
   expect_same(T01, ms.T01, "T01");
   // Bessel's inequality: truncated expansions of unit-norm modes in a mass-orthonormal basis have
   // coefficient norms <= 1, by rows and by columns.
-  for (Eigen::Index q = 0; q < T01.cols(); ++q)
-    EXPECT_LE(T01.col(q).norm(), 1 + 1e-12) << "column " << q;
-  for (Eigen::Index q = 0; q < T01.rows(); ++q)
-    EXPECT_LE(T01.row(q).norm(), 1 + 1e-12) << "row " << q;
+  for (Eigen::Index q = 0; q < T01.cols(); ++q) EXPECT_LE(T01.col(q).norm(), 1 + 1e-12) << "column " << q;
+  for (Eigen::Index q = 0; q < T01.rows(); ++q) EXPECT_LE(T01.row(q).norm(), 1 + 1e-12) << "row " << q;
 }
 
 // ------------------------------------------------------------------------------------------ --out
@@ -350,8 +341,7 @@ struct BadCase {
 
 // Runs a bad invocation with --out into a fresh directory (or, with out_name, that path below it) and
 // checks exit code 2, the message, an empty stdout and an untouched directory.
-void expect_rejected(const BadCase& c, const std::string& out_name = "out.h5",
-                     const std::string& config_text = "") {
+void expect_rejected(const BadCase& c, const std::string& out_name = "out.h5", const std::string& config_text = "") {
   SCOPED_TRACE(c.name);
   ScratchDir dir;
   std::vector<std::string> args;
@@ -371,15 +361,13 @@ void expect_rejected(const BadCase& c, const std::string& out_name = "out.h5",
   args.push_back(dir.file(out_name));
   const RunResult r = run_cli(args);
   for (const std::string& a : c.args)
-    if (a == "@CONFIG")
-      std::filesystem::remove(dir.path().parent_path() / (dir.path().filename().string() + ".toml"));
+    if (a == "@CONFIG") std::filesystem::remove(dir.path().parent_path() / (dir.path().filename().string() + ".toml"));
   EXPECT_EQ(r.exit_code, 2) << r;
   EXPECT_FALSE(r.signaled) << r;
   EXPECT_EQ(r.out, "") << "nothing on stdout for a rejected invocation\n" << r;
   for (const std::string& frag : c.expect_in_err)
     EXPECT_NE(r.err.find(frag), std::string::npos) << "stderr lacks '" << frag << "'\n" << r;
-  EXPECT_TRUE(dir.entries().empty()) << "files created by a rejected invocation: " << dir.entries().size()
-                                     << "\n" << r;
+  EXPECT_TRUE(dir.entries().empty()) << "files created by a rejected invocation: " << dir.entries().size() << "\n" << r;
 }
 
 TEST(CliModesBadInput, NegativeThickness) {
@@ -491,8 +479,8 @@ TEST(CliModes, KstarResolvesAgainstTheFinalStructure) {
   p.beam1.L = p.beam2.L = 0.05;
   const double k_b = clamped_guided_pair_stiffness(p.beam1);
   ScratchDir dir;
-  const RunResult r = run_cli({"modes", "--set", "contact.kstar=2.5", "--set", "beam1.L=0.05", "--set",
-                               "beam2.L=0.05", "--modes", "2", "--out", dir.file("k.h5")});
+  const RunResult r = run_cli({"modes", "--set", "contact.kstar=2.5", "--set", "beam1.L=0.05", "--set", "beam2.L=0.05",
+                               "--modes", "2", "--out", dir.file("k.h5")});
   ASSERT_EQ(r.exit_code, 0) << r;
   ModalModel mm;
   ASSERT_NO_THROW(mm = read_modal_h5(dir.file("k.h5")));
@@ -532,8 +520,7 @@ TEST(CliModesRunner, CapturesWhatTheChildDid) {
   fed.env = {{"VS_RUNNER_PROBE", "a b"}, {"HOME", "/nowhere"}};
   const RunResult io = run_program({"-c", "cat; pwd; printf '%s|%s' \"$VS_RUNNER_PROBE\" \"$HOME\""}, fed);
   EXPECT_EQ(io.exit_code, 0) << io;
-  EXPECT_EQ(io.out, "line one\nline two\n" + std::filesystem::canonical(dir.path()).string() + "\na b|/nowhere")
-      << io;
+  EXPECT_EQ(io.out, "line one\nline two\n" + std::filesystem::canonical(dir.path()).string() + "\na b|/nowhere") << io;
   EXPECT_EQ(run_program({"-c", "cat"}, sh).out, "") << "stdin is empty by default";
 }
 

@@ -76,7 +76,8 @@ TEST(CliSweep, FileEqualsLibraryRun) {
 TEST(CliSweep, ModalFileDrivesTheSameSweep) {
   ScratchDir dir;
   ASSERT_TRUE(run_cli({"modes", "--preset", "paper2007", "--out", dir.file("m.h5")}).ok());
-  const std::vector<std::string> common = {"sweep", "--omega", "1:3:7", "--transient", "20", "--record", "5", "--quiet"};
+  const std::vector<std::string> common = {"sweep", "--omega",  "1:3:7", "--transient",
+                                           "20",    "--record", "5",     "--quiet"};
   auto args_exact = common, args_modal = common;
   args_exact.insert(args_exact.end(), {"--out", dir.file("a.h5")});
   args_modal.insert(args_modal.end(), {"--modal", dir.file("m.h5"), "--out", dir.file("b.h5")});
@@ -128,9 +129,9 @@ TEST(CliSweep, BadInputExitsTwoAndWritesNothing) {
 // run with that count.
 TEST(CliSweep, ModesAutoRecordsItsEvidence) {
   ScratchDir dir;
-  const std::vector<std::string> common = {"sweep", "--preset", "paper2007", "--set", "contact.k=3.99e7", "--set",
-                                           "damping.xi1=0.05", "--omega", "1.5:2.1:32", "--transient", "300",
-                                           "--record", "16"};
+  const std::vector<std::string> common = {"sweep", "--preset",         "paper2007", "--set",      "contact.k=3.99e7",
+                                           "--set", "damping.xi1=0.05", "--omega",   "1.5:2.1:32", "--transient",
+                                           "300",   "--record",         "16"};
   auto args = common;
   args.insert(args.end(), {"--modes", "auto", "--modes-pilot", "8", "--modes-max", "16", "--out", dir.file("a.h5")});
   const RunResult r = run_cli(args);
@@ -171,8 +172,8 @@ TEST(CliSweep, ModesAutoRecordsItsEvidence) {
 // this periodic band, and the file says which lane ran in what.
 TEST(CliSweep, PrecisionAutoAgainstAllDouble) {
   ScratchDir dir;
-  const std::vector<std::string> common = {"sweep", "--preset", "paper2007", "--omega", "1.2:1.6:96", "--transient",
-                                           "400", "--record", "20", "--quiet"};
+  const std::vector<std::string> common = {"sweep",       "--preset", "paper2007", "--omega", "1.2:1.6:96",
+                                           "--transient", "400",      "--record",  "20",      "--quiet"};
   auto a_args = common, d_args = common;
   a_args.insert(a_args.end(), {"--precision", "auto", "--accuracy", "1e-4", "--out", dir.file("a.h5")});
   d_args.insert(d_args.end(), {"--precision", "double", "--out", dir.file("d.h5")});
@@ -229,8 +230,10 @@ TEST(CliSweep, AutoOptionsRejectBadValues) {
   }
   for (const char* cmd : {"trace", "map"}) {
     std::vector<std::string> args = {cmd, "--modes", "auto", "--out", dir.file("t.h5")};
-    if (std::string(cmd) == "trace") args.insert(args.end(), {"--omega", "1.3"});
-    else args.insert(args.end(), {"--x", "omega:1:2:3", "--y", "contact.c:0:1e-6:2"});
+    if (std::string(cmd) == "trace")
+      args.insert(args.end(), {"--omega", "1.3"});
+    else
+      args.insert(args.end(), {"--x", "omega:1:2:3", "--y", "contact.c:0:1e-6:2"});
     const RunResult r = run_cli(args);
     EXPECT_EQ(r.exit_code, 2) << r;
     EXPECT_NE(r.err.find("--modes = auto"), std::string::npos) << r.err;
@@ -246,8 +249,8 @@ TEST(CliSweep, InterruptKeepsFinishedLanes) {
   ScratchDir dir;
   const std::string out = dir.file("big.h5");
   const std::string cli = cli_path();
-  std::vector<std::string> args = {cli,          "sweep",   "--omega", "0.5:3.5:400000", "--transient", "100",
-                                   "--record", "50",      "--out",   out,              "--quiet"};
+  std::vector<std::string> args = {cli,  "sweep", "--omega", "0.5:3.5:400000", "--transient", "100", "--record",
+                                   "50", "--out", out,       "--quiet"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -285,7 +288,8 @@ TEST(CliSweep, InterruptKeepsFinishedLanes) {
 // and its samples are consistent with its states.
 TEST(CliTrace, MatchesSweepAndStatesMatchGap) {
   ScratchDir dir;
-  ASSERT_TRUE(run_cli({"trace", "--omega", "2.3", "--transient", "40", "--record", "4", "--out", dir.file("t.h5")}).ok());
+  ASSERT_TRUE(
+      run_cli({"trace", "--omega", "2.3", "--transient", "40", "--record", "4", "--out", dir.file("t.h5")}).ok());
   ASSERT_TRUE(run_cli({"sweep", "--omega-list", "2.3", "--transient", "40", "--record", "4", "--out", dir.file("s.h5"),
                        "--quiet"})
                   .ok());

@@ -1,6 +1,7 @@
 // The event detector's exclusion bounds (kernels/lane_event_code.hpp, kernels/lane_state.hpp): cubic_max against
 // dense sampling of the polynomial, single_crossing against dense sampling of sinusoid sums, and the per-lane bounds
-// on |f''| and |f'''| (curvature, jerk) against the exact free trajectory of paper-model lanes, sampled densely over several steps.
+// on |f''| and |f'''| (curvature, jerk) against the exact free trajectory of paper-model lanes, sampled densely over
+// several steps.
 #include "kernels/kernel_model.hpp"
 #include "kernels/lane_block.hpp"
 #include "kernels/lane_event_code.hpp"

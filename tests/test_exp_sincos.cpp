@@ -22,12 +22,9 @@ template <class T> using Fn = void (*)(T*, T*, int, T*, T*, T*);
 // The batch exp/sincos of target t (SSE2 for the scalar and SSE2 targets: the reference the others replace).
 template <class T> Fn<T> function_of(Target t) {
   switch (t) {
-  case Target::AVX2:
-    return &kernel::exp_sincos_avx2<T>;
-  case Target::AVX512:
-    return &kernel::exp_sincos_avx512<T>;
-  default:
-    return &kernel::exp_sincos_host<T>;
+  case Target::AVX2: return &kernel::exp_sincos_avx2<T>;
+  case Target::AVX512: return &kernel::exp_sincos_avx512<T>;
+  default: return &kernel::exp_sincos_host<T>;
   }
 }
 
@@ -41,8 +38,8 @@ template <class T> std::vector<double> max_errors(Fn<T> f) {
   const long double eps = std::numeric_limits<T>::epsilon();
   for (int done = 0; done < 20000;) {
     const int n = count(rng);
-    alignas(64) T decay[kernel::kModeSlots], angle[kernel::kModeSlots], e[kernel::kModeSlots],
-        s[kernel::kModeSlots], c[kernel::kModeSlots];
+    alignas(64) T decay[kernel::kModeSlots], angle[kernel::kModeSlots], e[kernel::kModeSlots], s[kernel::kModeSlots],
+        c[kernel::kModeSlots];
     for (int i = 0; i < n; ++i) {
       // Every fourth argument small (|x| < 1e-3): a Taylor-step-sized offset.
       const bool small = (done + i) % 4 == 0;
@@ -54,10 +51,8 @@ template <class T> std::vector<double> max_errors(Fn<T> f) {
       const long double d = decay[i], a = angle[i];
       const long double re = std::exp(d), rs = std::sin(a), rc = std::cos(a);
       worst[0] = std::max(worst[0], static_cast<double>(std::abs(e[i] - re) / (re * eps)));
-      worst[1] = std::max(worst[1],
-                          static_cast<double>(std::abs(s[i] - rs) / (std::max(std::abs(rs), 0.25L) * eps)));
-      worst[2] = std::max(worst[2],
-                          static_cast<double>(std::abs(c[i] - rc) / (std::max(std::abs(rc), 0.25L) * eps)));
+      worst[1] = std::max(worst[1], static_cast<double>(std::abs(s[i] - rs) / (std::max(std::abs(rs), 0.25L) * eps)));
+      worst[2] = std::max(worst[2], static_cast<double>(std::abs(c[i] - rc) / (std::max(std::abs(rc), 0.25L) * eps)));
     }
     done += n;
   }

@@ -27,7 +27,8 @@ constexpr double kGrazeOmega = 2.3912772016;
 // 13 lanes at omega_g - d, d = 1e-3 .. 1e-8 (geometric): separations from a tenth of a period down to ~1e-5 of one.
 std::vector<LaneSpec> grazing_lanes() {
   std::vector<LaneSpec> lanes;
-  for (int l = 0; l < 13; ++l) lanes.push_back(LaneSpec{.omega_star = kGrazeOmega - std::pow(10.0, -3.0 - 5.0 * l / 12)});
+  for (int l = 0; l < 13; ++l)
+    lanes.push_back(LaneSpec{.omega_star = kGrazeOmega - std::pow(10.0, -3.0 - 5.0 * l / 12)});
   return lanes;
 }
 
@@ -107,8 +108,8 @@ TEST(FailGrazing, StepEndSignCheckMissesContactsAtEveryDensity) {
       missed += misses(lane_impacts(got, l), lane_impacts(ref, l), 2 * kPi / lanes[l].omega_star);
       found += got.offsets[l + 1] - got.offsets[l];
     }
-    std::printf("[grazing] sign check, %3d steps/period: %d of %zu lanes miss; %lld of %zu contacts\n", steps,
-                missed, lanes.size(), static_cast<long long>(found), ref.impacts.size());
+    std::printf("[grazing] sign check, %3d steps/period: %d of %zu lanes miss; %lld of %zu contacts\n", steps, missed,
+                lanes.size(), static_cast<long long>(found), ref.impacts.size());
     EXPECT_GT(missed, 0) << steps << " steps per period";
     EXPECT_LT(found, static_cast<int64_t>(ref.impacts.size())) << steps << " steps per period";
   }
@@ -123,7 +124,8 @@ TEST(FailGrazing, DetectorMissesNoneAtDefaultAndCoarserSteps) {
     for (int steps : {8, 16, 32}) {
       const LaneResults got = run(model(), lanes, steps, 1, Precision::Double, t);
       for (size_t l = 0; l < lanes.size(); ++l) {
-        SCOPED_TRACE(testing::Message() << target_name(t) << ", " << steps << " steps, omega* = " << lanes[l].omega_star);
+        SCOPED_TRACE(testing::Message() << target_name(t) << ", " << steps
+                                        << " steps, omega* = " << lanes[l].omega_star);
         EXPECT_EQ(got.status[l], kLaneOk);
         const auto a = lane_impacts(got, l), b = lane_impacts(ref, l);
         ASSERT_EQ(a.size(), b.size());

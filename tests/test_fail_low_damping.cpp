@@ -81,7 +81,8 @@ TEST(FailLowDamping, TooShortTransientIsUnresolved) {
   // xi = 1e-3 and 1e-4 after 300 periods: ~1 and ~0.1 damping times; no lane repeats, none gets a period.
   for (double xi : {1e-3, 1e-4}) {
     const Detected d = detect(xi, 300);
-    for (size_t l = 0; l < kOmegas.size(); ++l) EXPECT_EQ(d.period[l], 0) << "xi = " << xi << ", omega* = " << kOmegas[l];
+    for (size_t l = 0; l < kOmegas.size(); ++l)
+      EXPECT_EQ(d.period[l], 0) << "xi = " << xi << ", omega* = " << kOmegas[l];
   }
 }
 

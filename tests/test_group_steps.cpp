@@ -66,7 +66,8 @@ struct BlockCase {
     const double omega[2] = {1.1, 2.9};
     LaneSpec lanes[2];
     for (int l = 0; l < 2; ++l)
-      lanes[l] = LaneSpec{.omega_star = omega[l], .c = clearance_factor * free_gap_amplitude(model, omega[l], 9.81, 0.01)};
+      lanes[l] =
+          LaneSpec{.omega_star = omega[l], .c = clearance_factor * free_gap_amplitude(model, omega[l], 9.81, 0.01)};
     b.init(km, lanes, nullptr, 2, 2, cfg);
     kernel::run_block<double, xsimd::sse2>(km, b, cfg, ph); // leaves the state in the A buffers, flip = false
     b.period_boundary(km, 0, false);

@@ -54,8 +54,7 @@ TEST_F(H5File, RoundTripsEveryTypeAndAttribute) {
   const std::vector<std::int32_t> i32 = {1, -2, std::numeric_limits<std::int32_t>::min()};
   const std::vector<std::int64_t> i64 = {7, std::numeric_limits<std::int64_t>::max(), -9};
   std::vector<double> big(100000);
-  for (std::size_t i = 0; i < big.size(); ++i)
-    big[i] = static_cast<double>(i % 17);
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<double>(i % 17);
   const std::vector<double> m23 = {1, 2, 3, 4, 5, 6};
   const std::vector<float> mf = {1, 2, 3, 4};
   const std::vector<std::int32_t> mi32 = {1, 2, 3, 4, 5, 6};
@@ -231,8 +230,7 @@ TEST_F(H5File, CheckWritableRejectsDirectory) {
 }
 
 TEST_F(H5File, CheckWritableRejectsReadOnlyDirectory) {
-  if (geteuid() == 0)
-    GTEST_SKIP() << "root may write to any directory";
+  if (geteuid() == 0) GTEST_SKIP() << "root may write to any directory";
   fs::permissions(dir_, fs::perms::owner_read | fs::perms::owner_exec);
   const std::string msg = io_error([&] { check_writable(file("out.h5")); });
   fs::permissions(dir_, fs::perms::owner_all);
@@ -311,17 +309,13 @@ ModalModel hand_model() {
 void write_foreign(const std::string& path, const ModalModel& m, const std::string& skip = "") {
   H5Writer w(path);
   const auto attr = [&](const std::string& name, double v) {
-    if (name != skip)
-      w.set_double_attr("/", name, v);
+    if (name != skip) w.set_double_attr("/", name, v);
   };
   const auto vec = [&](const std::string& name, const std::vector<double>& v) {
-    if (name != skip)
-      w.write_vector(name, v);
+    if (name != skip) w.write_vector(name, v);
   };
-  if (skip != "schema")
-    w.set_string_attr("/", "schema", kModalSchema);
-  if (skip != "modes")
-    w.set_int_attr("/", "modes", m.modes);
+  if (skip != "schema") w.set_string_attr("/", "schema", kModalSchema);
+  if (skip != "modes") w.set_int_attr("/", "modes", m.modes);
   attr("omega1_rad_s", m.omega1);
   attr("k_b", m.k_b);
   attr("L", m.L);
@@ -334,8 +328,7 @@ void write_foreign(const std::string& path, const ModalModel& m, const std::stri
     const std::string grp = "/state" + std::to_string(s);
     const StateModal& st = m.state[s];
     std::vector<double> star;
-    for (const double w : st.omega)
-      star.push_back(w / m.omega1);
+    for (const double w : st.omega) star.push_back(w / m.omega1);
     vec(grp + "/omega_rad_s", st.omega);
     vec(grp + "/omega_star", star);
     vec(grp + "/gamma", st.gamma);
@@ -348,8 +341,7 @@ void write_foreign(const std::string& path, const ModalModel& m, const std::stri
   if (skip != "/T01") {
     std::vector<double> t;
     for (Eigen::Index p = 0; p < m.T01.rows(); ++p)
-      for (Eigen::Index q = 0; q < m.T01.cols(); ++q)
-        t.push_back(m.T01(p, q));
+      for (Eigen::Index q = 0; q < m.T01.cols(); ++q) t.push_back(m.T01(p, q));
     w.write_matrix("/T01", t, m.T01.rows(), m.T01.cols());
   }
   w.commit();
@@ -390,10 +382,9 @@ TEST_F(H5Modal, ReadsAForeignFile) {
 
 TEST_F(H5Modal, RejectsAMissingObject) {
   const std::string path = file("m.h5");
-  for (const std::string name :
-       {"schema", "modes", "omega1_rad_s", "k_b", "L", "contact_k", "contact_c", "contact_d", "/x", "/T01",
-        "/state0/omega_rad_s", "/state0/omega_star", "/state1/gamma", "/state1/psi", "/state0/Y",
-        "/state1/Theta", "/state1/shapes"}) {
+  for (const std::string name : {"schema", "modes", "omega1_rad_s", "k_b", "L", "contact_k", "contact_c", "contact_d",
+                                 "/x", "/T01", "/state0/omega_rad_s", "/state0/omega_star", "/state1/gamma",
+                                 "/state1/psi", "/state0/Y", "/state1/Theta", "/state1/shapes"}) {
     const std::string msg = modal_error(path, hand_model(), name);
     EXPECT_NE(msg.find(path), std::string::npos) << msg;
     EXPECT_NE(msg.find(name.starts_with('/') ? name : "'" + name + "'"), std::string::npos) << msg;

@@ -30,7 +30,6 @@ ModalModel paper_model(int n, double a_frac = 0.5) {
   return solve_modes(p).modal();
 }
 
-
 // 30 lanes over omega* 0.5..3.5 cycling c = 0, an open gap and a preload of 0.2 of the free gap amplitude.
 std::vector<LaneSpec> sweep_lanes(const ModalModel& m) {
   std::vector<LaneSpec> lanes;
@@ -75,12 +74,10 @@ struct FreeGap {
       const std::complex<double> h =
           1.0 / std::complex<double>(md.w * md.w - omega * omega, 2 * md.zeta * md.w * omega);
       const double a = -md.f * h.imag(), b = -md.f * h.real() * omega;
-      const double alpha = md.zeta * md.w, wd = md.w * std::sqrt(1 - md.zeta * md.zeta),
-                   bb = (b + alpha * a) / wd;
+      const double alpha = md.zeta * md.w, wd = md.w * std::sqrt(1 - md.zeta * md.zeta), bb = (b + alpha * a) / wd;
       const double e = std::exp(-alpha * tau), cd = std::cos(wd * tau), sd = std::sin(wd * tau);
       g += md.psi * (md.f * (h.real() * s + h.imag() * c) + e * (a * cd + bb * sd));
-      gd +=
-          md.psi * (md.f * omega * (h.real() * c - h.imag() * s) + e * (b * cd - (alpha * bb + a * wd) * sd));
+      gd += md.psi * (md.f * omega * (h.real() * c - h.imag() * s) + e * (b * cd - (alpha * bb + a * wd) * sd));
     }
     return {g, gd};
   }
@@ -91,8 +88,7 @@ template <class F> double bisect(const F& f, double lo, double hi) {
   const bool lo_negative = f(lo) < 0;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi)
-      break;
+    if (mid <= lo || mid >= hi) break;
     ((f(mid) < 0) == lo_negative ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
@@ -103,8 +99,7 @@ template <class F> double bisect(const F& f, double lo, double hi) {
 // Checks one lane's contacts over a run from t = 0 (transient 0): ordered, disjoint, positive durations, and
 // the switch count implied by them. Returns whether the lane holds a contact for more than two periods (a
 // recorded one, or one still open at the end after more than two periods without a release).
-bool check_lane_bookkeeping(const LaneSpec& lane, const std::vector<ImpactRecord>& imp, int64_t switches,
-                            int record) {
+bool check_lane_bookkeeping(const LaneSpec& lane, const std::vector<ImpactRecord>& imp, int64_t switches, int record) {
   const double period = 2 * kPi / lane.omega_star, t_end = record * period;
   for (size_t k = 0; k < imp.size(); ++k) {
     SCOPED_TRACE(testing::Message() << "contact " << k << " at t* = " << imp[k].time_star);
@@ -122,8 +117,7 @@ bool check_lane_bookkeeping(const LaneSpec& lane, const std::vector<ImpactRecord
   const bool open_at_end = (start + switches) % 2 == 1;
   const double last_release = imp.empty() ? 0.0 : imp.back().time_star + imp.back().duration_star;
   bool long_contact = open_at_end && t_end - last_release > 2 * period;
-  for (const ImpactRecord& r : imp)
-    long_contact = long_contact || r.duration_star > 2 * period;
+  for (const ImpactRecord& r : imp) long_contact = long_contact || r.duration_star > 2 * period;
   return long_contact;
 }
 
@@ -140,17 +134,15 @@ TEST(KernelEventsSwitchMap, SweepBookkeepingAtSeveralModeCounts) {
     const LaneResults got = run(m, lanes, 0, kRecord);
     int busy = 0;
     for (size_t l = 0; l < lanes.size(); ++l) {
-      SCOPED_TRACE(testing::Message() << "N = " << n << ", a = " << a_frac
-                                      << " Lm, omega* = " << lanes[l].omega_star << ", c = " << lanes[l].c);
+      SCOPED_TRACE(testing::Message() << "N = " << n << ", a = " << a_frac << " Lm, omega* = " << lanes[l].omega_star
+                                      << ", c = " << lanes[l].c);
       ASSERT_EQ(got.status[l], kLaneOk);
       const auto imp = lane_impacts(got, l);
       busy += imp.size() >= 10;
-      if (!check_lane_bookkeeping(lanes[l], imp, got.switches[l], kRecord))
-        continue;
+      if (!check_lane_bookkeeping(lanes[l], imp, got.switches[l], kRecord)) continue;
       std::vector<ImpactRecord> want = odeint_impacts(m, lanes[l], 0, kRecord, 1e-12);
       // The oracle records the contact a preloaded lane starts in (tau_in = 0); the kernel leaves it out.
-      if (lanes[l].c < 0 && !want.empty() && want.front().time_star == 0)
-        want.erase(want.begin());
+      if (lanes[l].c < 0 && !want.empty() && want.front().time_star == 0) want.erase(want.begin());
       ASSERT_EQ(imp.size(), want.size()) << "a long contact the oracle does not have";
       const double period = 2 * kPi / lanes[l].omega_star;
       for (size_t k = 0; k < imp.size(); ++k) {
@@ -170,8 +162,7 @@ TEST(KernelEventsSwitchMap, CountsMatchOracleAtOneAndTwoModes) {
     const std::vector<LaneSpec> lanes = sweep_lanes(m);
     const LaneResults got = run(m, lanes, 40, 10);
     for (size_t l = 0; l < lanes.size(); ++l) {
-      SCOPED_TRACE(testing::Message()
-                   << "N = " << n << ", omega* = " << lanes[l].omega_star << ", c = " << lanes[l].c);
+      SCOPED_TRACE(testing::Message() << "N = " << n << ", omega* = " << lanes[l].omega_star << ", c = " << lanes[l].c);
       EXPECT_EQ(got.status[l], kLaneOk);
       EXPECT_EQ(got.offsets[l + 1] - got.offsets[l],
                 static_cast<int64_t>(odeint_impacts(m, lanes[l], 40, 10, 1e-12).size()));
@@ -212,15 +203,13 @@ struct Graze {
       if (prev < 0 && g[1] >= 0) {
         const double tm = bisect([&](double s) { return gap(s)[1]; }, t - dt, t);
         minima.push_back({tm, gap(tm)[0]});
-        if (minima.back()[1] < g_min)
-          t_min = tm, g_min = minima.back()[1];
+        if (minima.back()[1] < g_min) t_min = tm, g_min = minima.back()[1];
       }
       prev = g[1];
     }
     second_min = std::numeric_limits<double>::infinity();
     for (const auto& [t, g] : minima)
-      if (std::abs(t - t_min) > h)
-        second_min = std::min(second_min, g);
+      if (std::abs(t - t_min) > h) second_min = std::min(second_min, g);
     c_below = -g_min - depth * amplitude;
     c_above = -g_min + depth * amplitude;
     const auto f = [&](double s) { return gap(s)[0] + c_below; };
@@ -248,8 +237,7 @@ TEST(KernelEventsGrazing, SubStepPenetrationIsRecorded) {
       ASSERT_GT(gz.t_out, gz.t_in);
       ASSERT_LT(gz.t_out - gz.t_in, gz.h / 10);
       double step_end_min = std::numeric_limits<double>::infinity();
-      for (int j = 0; j * gz.h <= gz.t_end; ++j)
-        step_end_min = std::min(step_end_min, gap(j * gz.h)[0] + gz.c_below);
+      for (int j = 0; j * gz.h <= gz.t_end; ++j) step_end_min = std::min(step_end_min, gap(j * gz.h)[0] + gz.c_below);
       ASSERT_GT(step_end_min, 0);
       EXPECT_EQ(std::floor(gz.t_in / gz.h), std::floor(gz.t_out / gz.h)) << "the dip straddles a step end";
       // The kernel: start at t_in (measured within 8e-12 of a period), duration within 10% of the S0 estimate
@@ -261,10 +249,8 @@ TEST(KernelEventsGrazing, SubStepPenetrationIsRecorded) {
         std::vector<LaneSpec> lanes = batch_of(t, LaneSpec{.omega_star = omega, .c = gz.c_above});
         lanes[0].c = gz.c_below;
         const LaneResults got = run(m, lanes, 0, 20, t);
-        for (size_t l = 0; l < lanes.size(); ++l)
-          ASSERT_EQ(got.status[l], kLaneOk);
-        for (size_t l = 1; l < lanes.size(); ++l)
-          EXPECT_EQ(got.switches[l], 0) << "lane " << l;
+        for (size_t l = 0; l < lanes.size(); ++l) ASSERT_EQ(got.status[l], kLaneOk);
+        for (size_t l = 1; l < lanes.size(); ++l) EXPECT_EQ(got.switches[l], 0) << "lane " << l;
         const auto imp = lane_impacts(got, 0);
         ASSERT_GE(imp.size(), 1u) << "the sub-step penetration was missed";
         EXPECT_NEAR(imp[0].time_star, gz.t_in, 1e-10 * gz.period);
@@ -300,8 +286,7 @@ TEST(KernelEventsGrazing, JustAboveGrazeNoContact) {
 // lanes).
 std::vector<LaneSpec> rescaled_twin(const std::vector<LaneSpec>& lanes, double f) {
   std::vector<LaneSpec> twin = lanes;
-  for (LaneSpec& l : twin)
-    l.accel *= f, l.c *= f;
+  for (LaneSpec& l : twin) l.accel *= f, l.c *= f;
   return twin;
 }
 
@@ -314,8 +299,7 @@ TEST(KernelEventsPrecision, EventsIndependentOfStepGrid) {
   std::vector<LaneSpec> lanes;
   for (double omega : {1.0, 1.36, 1.5, 2.04, 2.2, 2.5, 3.0}) {
     const double amp = free_gap_amplitude(m, omega, 9.81, 0.01);
-    for (double cf : {0.0, 0.3, -0.3})
-      lanes.push_back(LaneSpec{.omega_star = omega, .c = cf * amp});
+    for (double cf : {0.0, 0.3, -0.3}) lanes.push_back(LaneSpec{.omega_star = omega, .c = cf * amp});
   }
   const double f = 1 + std::ldexp(1.0, -40);
   const LaneResults ref = run(m, lanes, 40, 10), twin = run(m, rescaled_twin(lanes, f), 40, 10);
@@ -326,15 +310,13 @@ TEST(KernelEventsPrecision, EventsIndependentOfStepGrid) {
     const auto a = lane_impacts(ref, l), b = lane_impacts(twin, l);
     ASSERT_EQ(a.size(), b.size());
     total += a.size();
-    for (size_t k = 0; k < a.size(); ++k)
-      EXPECT_NEAR(a[k].time_star, b[k].time_star, 1e-13 * period);
+    for (size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k].time_star, b[k].time_star, 1e-13 * period);
   }
   EXPECT_GT(total, 100);
   for (int spp : {17, 64}) {
     const LaneResults got = run(m, lanes, 40, 10, Target::Scalar, spp);
     for (size_t l = 0; l < lanes.size(); ++l) {
-      SCOPED_TRACE(testing::Message()
-                   << spp << " steps, omega* = " << lanes[l].omega_star << ", c = " << lanes[l].c);
+      SCOPED_TRACE(testing::Message() << spp << " steps, omega* = " << lanes[l].omega_star << ", c = " << lanes[l].c);
       EXPECT_EQ(got.status[l], kLaneOk);
       const double period = 2 * kPi / lanes[l].omega_star;
       const auto a = lane_impacts(ref, l), b = lane_impacts(got, l);
@@ -359,8 +341,7 @@ TEST(KernelEventsPrecision, FirstContactAtAnalyticRoot) {
     const FreeGap gap(m, lane);
     const double period = 2 * kPi / omega, dt = period / 4096;
     double t = 0;
-    while (gap(t + dt)[0] + lane.c > 0 && t < 4 * period)
-      t += dt;
+    while (gap(t + dt)[0] + lane.c > 0 && t < 4 * period) t += dt;
     ASSERT_LT(t, 4 * period) << "no contact in the first 4 periods";
     const double root = bisect([&](double s) { return gap(s)[0] + lane.c; }, t, t + dt);
     ASSERT_LT(gap(root)[1], -1e-2 * omega * lane.c) << "not a transversal crossing";

@@ -31,7 +31,6 @@ ModalModel paper_model(int n) {
   return solve_modes(p).modal();
 }
 
-
 // Runs the kernel in double precision on the lanes and checks every lane ran to the end.
 LaneResults run_kernel(const ModalModel& m, const std::vector<LaneSpec>& lanes, int transient, int record,
                        Target target) {
@@ -44,10 +43,9 @@ LaneResults run_kernel(const ModalModel& m, const std::vector<LaneSpec>& lanes, 
   return out;
 }
 
-
 // Expects the same number of contacts, times and durations within time_tol, impulses within impulse_rel.
-void expect_impacts_match(const std::vector<ImpactRecord>& got, const std::vector<ImpactRecord>& want,
-                          double time_tol, double impulse_rel) {
+void expect_impacts_match(const std::vector<ImpactRecord>& got, const std::vector<ImpactRecord>& want, double time_tol,
+                          double impulse_rel) {
   ASSERT_EQ(got.size(), want.size());
   for (size_t k = 0; k < got.size(); ++k) {
     SCOPED_TRACE(testing::Message() << "impact " << k << " at t* = " << want[k].time_star);
@@ -101,7 +99,8 @@ std::vector<ImpactRecord> linear_contacts(const ModalModel& m, const LaneSpec& l
       const ModeFromRest& md = modes[i];
       const auto xa = md.at(a), xb = md.at(b);
       const double int_sin = (std::cos(md.omega * a) - std::cos(md.omega * b)) / md.omega;
-      q += m.state[0].psi[i] * (md.f * int_sin - (xb[1] - xa[1]) - 2 * md.zeta * md.w * (xb[0] - xa[0])) / (md.w * md.w);
+      q +=
+          m.state[0].psi[i] * (md.f * int_sin - (xb[1] - xa[1]) - 2 * md.zeta * md.w * (xb[0] - xa[0])) / (md.w * md.w);
     }
     return q;
   };

@@ -31,7 +31,6 @@ const ModalModel& paper_model() {
   return m;
 }
 
-
 // n lanes over omega* in [lo, hi], cycling c = 0 (touching at rest), an open gap and a preload (starting in
 // S1) of 0.2 of the free gap amplitude.
 std::vector<LaneSpec> sweep_lanes(const ModalModel& m, int n, double lo, double hi) {
@@ -60,8 +59,8 @@ LaneResults run(const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, Pre
 
 // Same count, times and durations within time_tol (absolute, t*), impulses within impulse_rel * max(|a|,
 // |b|).
-void expect_same_contacts(const std::vector<ImpactRecord>& got, const std::vector<ImpactRecord>& want,
-                          double time_tol, double impulse_rel) {
+void expect_same_contacts(const std::vector<ImpactRecord>& got, const std::vector<ImpactRecord>& want, double time_tol,
+                          double impulse_rel) {
   ASSERT_EQ(got.size(), want.size());
   for (size_t k = 0; k < got.size(); ++k) {
     SCOPED_TRACE(testing::Message() << "impact " << k << " at t* = " << want[k].time_star);
@@ -100,22 +99,19 @@ TEST(KernelTargetsDouble, MatchesScalarReference) {
   int64_t total = 0;
   for (size_t l = 0; l < lanes.size(); ++l) {
     EXPECT_EQ(ref.status[l], kLaneOk) << "lane " << l;
-    EXPECT_GE(ref.offsets[l + 1] - ref.offsets[l], 3)
-        << "lane " << l << " records too few contacts to compare";
+    EXPECT_GE(ref.offsets[l + 1] - ref.offsets[l], 3) << "lane " << l << " records too few contacts to compare";
     total += ref.offsets[l + 1] - ref.offsets[l];
   }
   EXPECT_GT(total, 300);
   for (Target t : available_targets()) {
-    if (t == Target::Scalar)
-      continue;
+    if (t == Target::Scalar) continue;
     const LaneResults got = run(lanes, config(), Precision::Double, t);
     for (size_t l = 0; l < lanes.size(); ++l) {
-      SCOPED_TRACE(testing::Message() << target_name(t) << " lane " << l
-                                      << ": omega* = " << lanes[l].omega_star << ", c = " << lanes[l].c);
+      SCOPED_TRACE(testing::Message() << target_name(t) << " lane " << l << ": omega* = " << lanes[l].omega_star
+                                      << ", c = " << lanes[l].c);
       EXPECT_EQ(got.status[l], ref.status[l]);
       EXPECT_EQ(got.switches[l], ref.switches[l]);
-      expect_same_contacts(lane_impacts(got, l), lane_impacts(ref, l), 1e-12 * 2 * kPi / lanes[l].omega_star,
-                           1e-12);
+      expect_same_contacts(lane_impacts(got, l), lane_impacts(ref, l), 1e-12 * 2 * kPi / lanes[l].omega_star, 1e-12);
     }
   }
 }
@@ -145,9 +141,9 @@ TEST(KernelTargetsLongDouble, AgreesWithDoubleAndIsStepIndependentBeyondIt) {
     const double time_ulp = std::numeric_limits<double>::epsilon() * (kTransient + kRecord) * period;
     expect_same_contacts(lane_impacts(ld48, l), lane_impacts(ld, l), 1e-14 * period + 4 * time_ulp, 1e-14);
   }
-  EXPECT_THROW(run(lanes, config(), Precision::LongDouble, best_target() == Target::Scalar ? Target::Best
-                                                                                            : best_target()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      run(lanes, config(), Precision::LongDouble, best_target() == Target::Scalar ? Target::Best : best_target()),
+      std::invalid_argument);
 }
 
 TEST(KernelTargetsDouble, LooseRootToleranceStaysWithinIt) {
@@ -179,11 +175,9 @@ TEST(KernelTargetsFloat, MatchesScalarFloatCounts) {
   // must agree everywhere.
   const std::vector<LaneSpec> lanes = sweep_lanes(paper_model(), kLanes, 0.5, 3.5);
   const LaneResults ref = run(lanes, config(), Precision::Float, Target::Scalar);
-  for (size_t l = 0; l < lanes.size(); ++l)
-    EXPECT_EQ(ref.status[l], kLaneOk) << "lane " << l;
+  for (size_t l = 0; l < lanes.size(); ++l) EXPECT_EQ(ref.status[l], kLaneOk) << "lane " << l;
   for (Target t : available_targets()) {
-    if (t == Target::Scalar)
-      continue;
+    if (t == Target::Scalar) continue;
     SCOPED_TRACE(target_name(t));
     const LaneResults got = run(lanes, config(), Precision::Float, t);
     int same = 0;
@@ -200,15 +194,13 @@ TEST(KernelTargetsFloat, TracksDoubleOnPeriodOneOrbits) {
   // There float stays within 2e-5 of the double impulse and 2e-6 of a period in contact phase (measured up
   // to 5.2e-6 and 5.4e-7 on every target: the orbit is stable, so float rounding is not amplified).
   std::vector<LaneSpec> lanes;
-  for (int l = 0; l < 7; ++l)
-    lanes.push_back(LaneSpec{.omega_star = 1.2 + 0.05 * l});
+  for (int l = 0; l < 7; ++l) lanes.push_back(LaneSpec{.omega_star = 1.2 + 0.05 * l});
   const KernelConfig cfg = config(300, 10);
   const LaneResults ref = run(lanes, cfg, Precision::Double, Target::Scalar);
   for (size_t l = 0; l < lanes.size(); ++l) {
     const auto want = lane_impacts(ref, l);
     ASSERT_GE(want.size(), 9u);
-    for (const ImpactRecord& r : want)
-      EXPECT_NEAR(r.impulse_star, want[0].impulse_star, 1e-6 * want[0].impulse_star);
+    for (const ImpactRecord& r : want) EXPECT_NEAR(r.impulse_star, want[0].impulse_star, 1e-6 * want[0].impulse_star);
   }
   for (Target t : available_targets()) {
     const LaneResults got = run(lanes, cfg, Precision::Float, t);
@@ -256,8 +248,7 @@ TEST(KernelTargetsScheduling, TailLaneMatchesBatchMember) {
     for (Precision p : {Precision::Double, Precision::Float})
       for (Target t : available_targets()) {
         const int W = batch_width(t, p);
-        if (W == 1)
-          continue;
+        if (W == 1) continue;
         SCOPED_TRACE(testing::Message() << target_name(t) << (p == Precision::Double ? " double" : " float")
                                         << ", omega* = " << spec.omega_star << ", c = " << spec.c);
         std::vector<LaneSpec> with_tail(others.begin(), others.begin() + W),
@@ -278,8 +269,7 @@ TEST(KernelTargetsScheduling, TailLaneMatchesBatchMember) {
           expect_same_contacts(tail_impacts, lane_impacts(member, 0), 1e-5 * period, 1e-4);
         ASSERT_EQ(tail_impacts.size(), static_cast<size_t>(alone.offsets[1]));
         EXPECT_EQ(tail.switches[W], alone.switches[0]);
-        EXPECT_EQ(std::memcmp(tail_impacts.data(), alone.impacts.data(),
-                              tail_impacts.size() * sizeof(ImpactRecord)),
+        EXPECT_EQ(std::memcmp(tail_impacts.data(), alone.impacts.data(), tail_impacts.size() * sizeof(ImpactRecord)),
                   0);
       }
 }

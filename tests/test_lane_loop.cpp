@@ -20,7 +20,8 @@ namespace vs::test {
 namespace {
 
 // Every lane of `lanes` through run_lane on one strided view, collected like the CUDA backend does.
-template <class T> LaneResults strided_run(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg) {
+template <class T>
+LaneResults strided_run(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg) {
   const kernel::KernelModel<T> km = kernel::make_kernel_model<T>(model);
   const kernel::PhaseTable<T> ph(cfg.steps_per_period);
   const int n = static_cast<int>(lanes.size());
@@ -64,9 +65,13 @@ template <class T> void expect_strided_equals_scalar(Precision p) {
   expect_results_identical(got, ref);
 }
 
-TEST(SharedLaneLoop, StridedViewEqualsScalarReferenceDouble) { expect_strided_equals_scalar<double>(Precision::Double); }
+TEST(SharedLaneLoop, StridedViewEqualsScalarReferenceDouble) {
+  expect_strided_equals_scalar<double>(Precision::Double);
+}
 
-TEST(SharedLaneLoop, StridedViewEqualsScalarReferenceFloat) { expect_strided_equals_scalar<float>(Precision::Float); }
+TEST(SharedLaneLoop, StridedViewEqualsScalarReferenceFloat) {
+  expect_strided_equals_scalar<float>(Precision::Float);
+}
 
 } // namespace
 } // namespace vs::test

@@ -44,10 +44,8 @@ double peak(const FeReference& fe, int mode) {
 void align(FeReference& fe, const ModeSet& ms, int s) {
   for (int m = 0; m < fe.omega.size(); ++m) {
     double dot = 0;
-    for (Eigen::Index i = 0; i < fe.x.size(); ++i)
-      dot += fe.shape(i, m) * ms.displacement(s, m, fe.x(i));
-    if (dot < 0)
-      fe.flip(m);
+    for (Eigen::Index i = 0; i < fe.x.size(); ++i) dot += fe.shape(i, m) * ms.displacement(s, m, fe.x(i));
+    if (dot < 0) fe.flip(m);
   }
 }
 
@@ -107,8 +105,7 @@ TEST(ModesFeOracle, ExtrapolationConverged) {
           va(beam * (kElements + 1) + i) = a.shape(beam * (kElements + 1) + i, m);
           vb(beam * (kElements + 1) + i) = b.shape(beam * (2 * kElements + 1) + 2 * i, m);
         }
-      if (va.dot(vb) < 0)
-        vb = -vb;
+      if (va.dot(vb) < 0) vb = -vb;
       EXPECT_LT((va - vb).cwiseAbs().maxCoeff() / peak(a, m), 1e-7);
     }
   }
@@ -118,8 +115,7 @@ TEST(ModesFeOracle, ExtrapolationConverged) {
 // in FE.
 TEST(ModesFeOracle, StaticStiffnessSymmetric) {
   const Params p = paper();
-  EXPECT_NEAR(fe_static_centroid_stiffness(p, kElements) / (24 * p.beam1.EI() / std::pow(p.beam1.L, 3)), 1,
-              1e-10);
+  EXPECT_NEAR(fe_static_centroid_stiffness(p, kElements) / (24 * p.beam1.EI() / std::pow(p.beam1.L, 3)), 1, 1e-10);
 }
 
 // One parameter variant of the exact-versus-FE comparison.
@@ -199,8 +195,7 @@ TEST(ModesFePaper, FreeFrequencies) {
   EXPECT_NEAR(ms.state[0].omega[0], 2967.97, 0.01);
   EXPECT_NEAR(ms.omega1, ms.state[0].omega[0], 1e-12 * ms.omega1);
   const double expected[] = {1, 3.460, 8.732, 11.103};
-  for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(ratio(ms, 0, i), expected[i], 5e-4) << "mode " << i;
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(ratio(ms, 0, i), expected[i], 5e-4) << "mode " << i;
 }
 
 // MODEL.md: k = 1.33e6 N/m (paper k* = 1e4) gives a first S1 ratio of 2.121 (paper 2.12).
@@ -214,8 +209,7 @@ TEST(ModesFePaper, ContactFrequencyK4) {
 int first_symmetric(const ModeSet& ms, int s) {
   const auto& shapes = ms.state[s].shape;
   for (size_t i = 0; i < shapes.size(); ++i)
-    if (std::abs(shapes[i].Y) > std::abs(shapes[i].Theta) * ms.params.body.Lm / 2)
-      return static_cast<int>(i);
+    if (std::abs(shapes[i].Y) > std::abs(shapes[i].Theta) * ms.params.body.Lm / 2) return static_cast<int>(i);
   return -1;
 }
 
@@ -228,8 +222,7 @@ TEST(ModesFePaper, ContactFrequenciesK5) {
   p.contact.k = 1.33e7;
   const ModeSet ms = solve_modes(p);
   const double expected[] = {3.460, 5.741, 9.140, 11.103};
-  for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(ratio(ms, 1, i), expected[i], 5e-4) << "mode " << i;
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(ratio(ms, 1, i), expected[i], 5e-4) << "mode " << i;
   const int s0 = first_symmetric(ms, 0), s1 = first_symmetric(ms, 1);
   EXPECT_EQ(s0, 0);
   EXPECT_EQ(s1, 1);
@@ -293,8 +286,7 @@ TEST(ModesFeLimits, AntisymmetricModesIgnoreSpring) {
     int found = 0;
     for (int i = 0; i < kCompared; ++i) {
       const ModeShape& m = ms.state[1].shape[i];
-      if (std::abs(m.Y) > 1e-9 * std::abs(m.Theta) * p.body.Lm / 2)
-        continue;
+      if (std::abs(m.Y) > 1e-9 * std::abs(m.Theta) * p.body.Lm / 2) continue;
       ++found;
       double best = 1;
       for (int j = 0; j < kCompared; ++j)
@@ -324,8 +316,7 @@ TEST(ModesFeOrthonormality, SixtyModes) {
   for (Params p : {paper(), asymmetric()}) {
     p.modes = 60;
     const ModeSet ms = solve_modes(p);
-    for (int s = 0; s < 2; ++s)
-      EXPECT_LT(ms.orthonormality_error(s), 1e-10) << "state " << s;
+    for (int s = 0; s < 2; ++s) EXPECT_LT(ms.orthonormality_error(s), 1e-10) << "state " << s;
   }
 }
 

@@ -83,10 +83,8 @@ TEST(ModesLimits, FrequenciesAscendStrictlyAtMaxModes) {
       const std::vector<double>& w = set.ms.state[s].omega;
       ASSERT_EQ(w.size(), static_cast<size_t>(kMaxModes));
       EXPECT_GT(w[0], 0);
-      for (size_t i = 1; i < w.size(); ++i)
-        EXPECT_GT(w[i], w[i - 1]) << "modes " << i << " and " << i + 1;
-      for (double x : w)
-        EXPECT_TRUE(std::isfinite(x));
+      for (size_t i = 1; i < w.size(); ++i) EXPECT_GT(w[i], w[i - 1]) << "modes " << i << " and " << i + 1;
+      for (double x : w) EXPECT_TRUE(std::isfinite(x));
     }
 }
 
@@ -118,8 +116,7 @@ TEST(ModesLimits, WittrickWilliamsCountsMatchEveryRoot) {
       for (int i = 1; i <= kMaxModes; ++i) {
         const double wi = w[i - 1];
         double gap = i > 1 ? (wi - w[i - 2]) / wi : 1;
-        if (i < kMaxModes)
-          gap = std::min(gap, (w[i] - wi) / wi);
+        if (i < kMaxModes) gap = std::min(gap, (w[i] - wi) / wi);
         ASSERT_GT(gap, 100 * kProbe) << "mode " << i << ": roots too close for the fixed probe";
         EXPECT_EQ(count_below(set.p, s, wi * (1 - kProbe)), i - 1) << "just below omega_" << i << " = " << wi;
         EXPECT_EQ(count_below(set.p, s, wi * (1 + kProbe)), i) << "just above omega_" << i << " = " << wi;

@@ -233,8 +233,7 @@ TEST(ParamInput, InvalidValuesNameKeyAndValue) {
 
 TEST(ParamInput, BoundaryValuesAreAccepted) {
   const Params p = load_params(
-      "", "",
-      {"contact.a=0", "contact.c=-1e-5", "contact.k=0", "damping.xi0=0", "model.modes=1", "beam1.E=+7e10"});
+      "", "", {"contact.a=0", "contact.c=-1e-5", "contact.k=0", "damping.xi0=0", "model.modes=1", "beam1.E=+7e10"});
   EXPECT_EQ(p.contact.a, 0);
   EXPECT_EQ(p.contact.c, -1e-5);
   EXPECT_EQ(p.beam1.E, 7e10);
@@ -247,8 +246,7 @@ TEST(ParamValidate, MessageNamesKeyValueRangeAndUnit) {
   EXPECT_EQ(param_error([&] { vs::validate(p); }), "beam1.h = -0.001: must be > 0 (m)");
   p = vs::paper2007();
   p.contact.a = 0.03;
-  EXPECT_EQ(param_error([&] { vs::validate(p); }),
-            "contact.a = 0.03: must be in [0, body.Lm] = [0, 0.0254] (m)");
+  EXPECT_EQ(param_error([&] { vs::validate(p); }), "contact.a = 0.03: must be in [0, body.Lm] = [0, 0.0254] (m)");
   p = vs::paper2007();
   p.modes = 0;
   EXPECT_EQ(param_error([&] { vs::validate(p); }), "model.modes = 0: must be in [1, 100]");
@@ -276,8 +274,7 @@ TEST(ParamInput, UnknownKeysListTheValidOnes) {
 
   const std::string section = config_error("[bogus]\nx = 1\n");
   EXPECT_NE(section.find("bogus"), std::string::npos) << section;
-  EXPECT_NE(section.find("beam1, beam2, body, contact, damping, excitation, model"), std::string::npos)
-      << section;
+  EXPECT_NE(section.find("beam1, beam2, body, contact, damping, excitation, model"), std::string::npos) << section;
 
   const std::string top = config_error("modes = 8\n");
   EXPECT_NE(top.find("modes"), std::string::npos) << top;

@@ -11,10 +11,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <omp.h>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <omp.h>
 #include <string>
 #include <vector>
 
@@ -91,7 +91,8 @@ void grazing(const std::string& dir) {
   ref_cfg.safety = 2;
   const LaneResults ref = run(m, lanes, ref_cfg, Precision::LongDouble, Target::Scalar);
   FILE* f = std::fopen((dir + "/methods-fail-grazing.csv").c_str(), "w");
-  std::fprintf(f, "detector,steps_per_period,lanes,lanes_missed,contacts_ref,contacts_found,count_equal_lanes,omega_g\n");
+  std::fprintf(f,
+               "detector,steps_per_period,lanes,lanes_missed,contacts_ref,contacts_found,count_equal_lanes,omega_g\n");
   for (const double safety : {0.0, 1.0})
     for (const int steps : {8, 16, 32, 64, 128, 256}) {
       KernelConfig c = cfg;
@@ -108,7 +109,8 @@ void grazing(const std::string& dir) {
         total_got += a.size();
       }
       std::fprintf(f, "%s,%d,%zu,%d,%lld,%lld,%d,%.10f\n", safety == 0 ? "sign_check" : "vibrosweep", steps,
-                   lanes.size(), missed, static_cast<long long>(total_ref), static_cast<long long>(total_got), equal, lo);
+                   lanes.size(), missed, static_cast<long long>(total_ref), static_cast<long long>(total_got), equal,
+                   lo);
       std::printf("grazing %-10s %3d steps/period: %d of %zu lanes miss a contact; contacts %lld of %lld\n",
                   safety == 0 ? "sign_check" : "vibrosweep", steps, missed, lanes.size(),
                   static_cast<long long>(total_got), static_cast<long long>(total_ref));
@@ -119,7 +121,8 @@ void grazing(const std::string& dir) {
 // 2. Stiff contact: per lane-period, odeint's (tol 1e-10) steps and seconds against the kernel's as k grows (3 lanes;
 // 40 periods from rest), and the contacts of the first 40 periods of each beside the
 // long double reference (512 steps per period, safety 2). The kernel's time is the mean of 10 repeats of the same
-// 40 periods on one thread (a 400-period run of omega* 1.3 at k = 1e10 does not end: see the section in docs/performance.md).
+// 40 periods on one thread (a 400-period run of omega* 1.3 at k = 1e10 does not end: see the section in
+// docs/performance.md).
 void stiff(const std::string& dir) {
   FILE* f = std::fopen((dir + "/methods-fail-stiff.csv").c_str(), "w");
   std::fprintf(f, "k,odeint_steps_per_lp,odeint_rhs_per_lp,odeint_s_per_lp,kernel_steps_per_lp,kernel_s_per_lp,"
@@ -173,7 +176,8 @@ void modes(const std::string& dir) {
       const double bl = ms.state[s].shape[n - 1].w1.beta * p.beam1.L;
       const double en = test::orthonormality_error(naive, n), es = test::orthonormality_error(stable, n);
       std::fprintf(f, "%d,%d,%.6g,%.6g,%.6g\n", s, n, bl, en, es);
-      if (n % 10 == 0 || n == 1) std::printf("modes S%d N %2d beta L1 %6.2f: naive %.3e stable %.3e\n", s, n, bl, en, es);
+      if (n % 10 == 0 || n == 1)
+        std::printf("modes S%d N %2d beta L1 %6.2f: naive %.3e stable %.3e\n", s, n, bl, en, es);
     }
   }
   std::fclose(f);
@@ -184,7 +188,8 @@ double strobe_distance(const ModalModel& m, int s, const double* a, const double
   double sum = 0;
   for (int i = 0; i < m.modes; ++i) {
     const double w = m.state[s].omega[i] / m.omega1;
-    sum += w * w * (a[i] - b[i]) * (a[i] - b[i]) + (a[m.modes + i] - b[m.modes + i]) * (a[m.modes + i] - b[m.modes + i]);
+    sum +=
+        w * w * (a[i] - b[i]) * (a[i] - b[i]) + (a[m.modes + i] - b[m.modes + i]) * (a[m.modes + i] - b[m.modes + i]);
   }
   return std::sqrt(sum);
 }
@@ -196,8 +201,8 @@ double strobe_norm(const ModalModel& m, int s, const double* a) {
 }
 
 // 4. Float against double: both from the double run's state after 500 settling periods, per period the energy-norm
-// distance of the stroboscopic states relative to the double run's largest norm, in a periodic (omega* 2.50, P-1) and the
-// chaotic (2.70) lane of k = 3.99e7, xi 1%/5%.
+// distance of the stroboscopic states relative to the double run's largest norm, in a periodic (omega* 2.50, P-1) and
+// the chaotic (2.70) lane of k = 3.99e7, xi 1%/5%.
 void float_double(const std::string& dir) {
   const ModalModel m = model_of(8, 3.99e7, 0.05);
   const int periods = 1000, n2 = 2 * m.modes;
@@ -218,12 +223,14 @@ void float_double(const std::string& dir) {
     run_lanes(m, lanes, cfg, Precision::Double, Target::Best, d, &start);
     run_lanes(m, lanes, cfg, Precision::Float, Target::Best, s, &start);
     double scale = 0;
-    for (int k = 0; k < periods; ++k) scale = std::max(scale, strobe_norm(m, d.strobe_state[k], d.strobe.data() + k * n2));
+    for (int k = 0; k < periods; ++k)
+      scale = std::max(scale, strobe_norm(m, d.strobe_state[k], d.strobe.data() + k * n2));
     double first = 0, worst = 0;
     for (int k = 0; k < periods; ++k) {
-      const double diff = d.strobe_state[k] != s.strobe_state[k]
-                              ? 1.0
-                              : strobe_distance(m, d.strobe_state[k], d.strobe.data() + k * n2, s.strobe.data() + k * n2) / scale;
+      const double diff =
+          d.strobe_state[k] != s.strobe_state[k]
+              ? 1.0
+              : strobe_distance(m, d.strobe_state[k], d.strobe.data() + k * n2, s.strobe.data() + k * n2) / scale;
       std::fprintf(f, "%g,%d,%.6g\n", w, k + 1, diff);
       if (k == 0) first = diff;
       worst = std::max(worst, diff);

@@ -44,11 +44,16 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     const double v = std::atof(argv[i + 1]);
-    if (a == "--periods") periods = static_cast<int>(v);
-    else if (a == "--min-log2") min_log2 = static_cast<int>(v);
-    else if (a == "--max-log2") max_log2 = static_cast<int>(v);
-    else if (a == "--cpu-lanes") cpu_lanes = static_cast<int64_t>(v);
-    else if (a == "--budget") budget = v;
+    if (a == "--periods")
+      periods = static_cast<int>(v);
+    else if (a == "--min-log2")
+      min_log2 = static_cast<int>(v);
+    else if (a == "--max-log2")
+      max_log2 = static_cast<int>(v);
+    else if (a == "--cpu-lanes")
+      cpu_lanes = static_cast<int64_t>(v);
+    else if (a == "--budget")
+      budget = v;
     else {
       std::fprintf(stderr, "vibrosweep_gpu_bench: unknown option %s\n", a.c_str());
       return 2;

@@ -237,8 +237,9 @@ int main(int argc, char** argv) {
   app.add_option("--odeint-every", o.odeint_every, "odeint runs every k-th compared lane")->check(CLI::Range(1, 1000));
   app.add_option("--odeint-reps", o.odeint_reps, "at most this many timed repetitions of an odeint point")
       ->check(CLI::Range(1, 100));
-  app.add_flag("--quick", quick, "64 lanes, 40 recorded and 500 settling periods, 3 repetitions, odeint 1 on every "
-                                 "16th lane (under a minute)");
+  app.add_flag("--quick", quick,
+               "64 lanes, 40 recorded and 500 settling periods, 3 repetitions, odeint 1 on every "
+               "16th lane (under a minute)");
   CLI11_PARSE(app, argc, argv);
   if (quick) { // defaults of the quick run; options given on the command line win
     if (!app.count("--lanes")) o.lanes = 64;

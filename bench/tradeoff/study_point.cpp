@@ -13,9 +13,8 @@ void write_csv(const std::string& path, const std::vector<StudyPoint>& points) {
        "time_rel_err,count_mismatches,pareto\n";
   for (const StudyPoint& p : points)
     f << p.knob << ',' << p.setting << ',' << p.precision << ',' << p.modes << ',' << p.steps_per_period << ','
-      << p.safety << ',' << p.root_tol << ',' << p.odeint_tol << ',' << p.lane_periods_per_s << ','
-      << p.impulse_rel_err << ',' << p.time_rel_err << ',' << p.count_mismatches << ',' << (p.pareto ? 1 : 0)
-      << '\n';
+      << p.safety << ',' << p.root_tol << ',' << p.odeint_tol << ',' << p.lane_periods_per_s << ',' << p.impulse_rel_err
+      << ',' << p.time_rel_err << ',' << p.count_mismatches << ',' << (p.pareto ? 1 : 0) << '\n';
   if (!f) throw std::runtime_error("error writing " + path);
 }
 

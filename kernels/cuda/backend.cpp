@@ -28,8 +28,8 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
   out.offsets.assign(1, 0);
   out.impacts.clear();
   // Chunks fit in half the free device memory.
-  const int64_t fit = static_cast<int64_t>(kernel::device_free_bytes() / 2 /
-                                           kernel::device_bytes_per_lane(sizeof(T), N, capacity));
+  const int64_t fit =
+      static_cast<int64_t>(kernel::device_free_bytes() / 2 / kernel::device_bytes_per_lane(sizeof(T), N, capacity));
   const int64_t chunk = std::max<int64_t>(1, std::min(kMaxChunkLanes, fit));
   for (int64_t first = 0; first < n; first += chunk) {
     const int width = static_cast<int>(std::min(chunk, n - first));

@@ -9,7 +9,9 @@
 
 namespace vs {
 
-bool cuda_built() { return true; }
+bool cuda_built() {
+  return true;
+}
 
 std::string cuda_unavailable() {
   int count = 0;

@@ -89,20 +89,35 @@ double device_run(const LaneView<T>& host, const ModalView<T>& km, const PhaseVi
   d.phi_cur = a.put(host.phi_cur, 4 * nm), d.psi_cur = a.put(host.psi_cur, nm);
   for (int s = 0; s < 2; ++s) {
     d.phi[s] = a.put(host.phi[s], 4 * nm);
-    for (auto [dst, src] : {std::pair{&d.P[s], host.P[s]}, {&d.Q[s], host.Q[s]}, {&d.eta_c[s], host.eta_c[s]},
-                            {&d.F[s], host.F[s]}, {&d.zw[s], host.zw[s]}, {&d.wd[s], host.wd[s]},
-                            {&d.zw_wd[s], host.zw_wd[s]}, {&d.inv_wd[s], host.inv_wd[s]}, {&d.w2_wd[s], host.w2_wd[s]},
-                            {&d.two_zw[s], host.two_zw[s]}, {&d.w2[s], host.w2[s]}})
+    for (auto [dst, src] : {std::pair{&d.P[s], host.P[s]},
+                            {&d.Q[s], host.Q[s]},
+                            {&d.eta_c[s], host.eta_c[s]},
+                            {&d.F[s], host.F[s]},
+                            {&d.zw[s], host.zw[s]},
+                            {&d.wd[s], host.wd[s]},
+                            {&d.zw_wd[s], host.zw_wd[s]},
+                            {&d.inv_wd[s], host.inv_wd[s]},
+                            {&d.w2_wd[s], host.w2_wd[s]},
+                            {&d.two_zw[s], host.two_zw[s]},
+                            {&d.w2[s], host.w2[s]}})
       *dst = a.put(src, nm);
-    for (auto [dst, src] : {std::pair{&d.gs[s], host.gs[s]}, {&d.gc[s], host.gc[s]}, {&d.g0[s], host.g0[s]},
-                            {&d.xi[s], host.xi[s]}})
+    for (auto [dst, src] :
+         {std::pair{&d.gs[s], host.gs[s]}, {&d.gc[s], host.gc[s]}, {&d.g0[s], host.g0[s]}, {&d.xi[s], host.xi[s]}})
       *dst = a.put(src, w);
   }
-  for (auto [dst, src] : {std::pair{&d.gs_cur, host.gs_cur}, {&d.gc_cur, host.gc_cur}, {&d.g0_cur, host.g0_cur},
-                          {&d.sigma_cur, host.sigma_cur}, {&d.margin, host.margin}, {&d.fprev, host.fprev},
-                          {&d.curvature, host.curvature}, {&d.jerk, host.jerk}, {&d.noise, host.noise},
+  for (auto [dst, src] : {std::pair{&d.gs_cur, host.gs_cur},
+                          {&d.gc_cur, host.gc_cur},
+                          {&d.g0_cur, host.g0_cur},
+                          {&d.sigma_cur, host.sigma_cur},
+                          {&d.margin, host.margin},
+                          {&d.fprev, host.fprev},
+                          {&d.curvature, host.curvature},
+                          {&d.jerk, host.jerk},
+                          {&d.noise, host.noise},
                           {&d.approach, host.approach},
-                          {&d.sin_in, host.sin_in}, {&d.cos_in, host.cos_in}, {&d.q_in, host.q_in}})
+                          {&d.sin_in, host.sin_in},
+                          {&d.cos_in, host.cos_in},
+                          {&d.q_in, host.q_in}})
     *dst = a.put(src, w);
   d.omega = a.put(host.omega, w), d.h = a.put(host.h, w), d.h_exact = a.put(host.h_exact, w);
   d.state = a.put(host.state, w), d.status = a.put(host.status, w), d.count = a.put(host.count, w);

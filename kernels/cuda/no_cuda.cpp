@@ -9,11 +9,17 @@ namespace {
 const char* const kNoCuda = "this build has no CUDA support (reconfigure with -DVIBROSWEEP_CUDA=ON)";
 }
 
-bool cuda_built() { return false; }
+bool cuda_built() {
+  return false;
+}
 
-std::string cuda_unavailable() { return kNoCuda; }
+std::string cuda_unavailable() {
+  return kNoCuda;
+}
 
-std::string cuda_device_name() { return ""; }
+std::string cuda_device_name() {
+  return "";
+}
 
 void run_lanes_cuda(const ModalModel&, const std::vector<LaneSpec>&, const KernelConfig&, Precision, LaneResults&,
                     const std::vector<LaneStart>*, GpuRunStats*) {

@@ -65,7 +65,9 @@ bool choose_modes(const RunOptions& run, Params& p, const std::vector<double>& g
                sel.pilot_omega.size(), used, sel.pilot_omega.size() - used, sel.reference, sel.tol, sel.seconds);
   std::fprintf(stderr, "%6s %12s %12s %12s %12s\n", "N", "error", "worst omega*", "top S0 w*", "top S1 w*");
   for (size_t k = 0; k < sel.candidates.size(); ++k) {
-    const char* note = sel.candidates[k] == sel.chosen ? "  <- chosen" : k + 1 == sel.candidates.size() ? "  reference" : "";
+    const char* note = sel.candidates[k] == sel.chosen  ? "  <- chosen"
+                       : k + 1 == sel.candidates.size() ? "  reference"
+                                                        : "";
     if (std::isnan(sel.error[k]))
       std::fprintf(stderr, "%6d %12s %12s %12.4g %12.4g\n", sel.candidates[k], "not run", "-", sel.top_omega0[k],
                    sel.top_omega1[k]);
@@ -74,10 +76,11 @@ bool choose_modes(const RunOptions& run, Params& p, const std::vector<double>& g
                    sel.top_omega0[k], sel.top_omega1[k], note);
   }
   if (!sel.converged)
-    std::fprintf(stderr,
-                 "vibrosweep: warning: N = %d differs from the reference N = %d by %.3g > tol: the reference may not be "
-                 "converged either; raise --modes-max\n",
-                 sel.candidates[sel.candidates.size() - 2], sel.reference, sel.error[sel.candidates.size() - 2]);
+    std::fprintf(
+        stderr,
+        "vibrosweep: warning: N = %d differs from the reference N = %d by %.3g > tol: the reference may not be "
+        "converged either; raise --modes-max\n",
+        sel.candidates[sel.candidates.size() - 2], sel.reference, sel.error[sel.candidates.size() - 2]);
   return true;
 }
 
@@ -89,7 +92,8 @@ void print_precision_selection(const PrecisionSelection& sel) {
                "precision auto: %lld of %lld blocks of %d lanes in float (%.1f%% of lanes), accuracy %g; %lld sent "
                "back to double after the float pass\n",
                static_cast<long long>(fb), static_cast<long long>(blocks), sel.block,
-               sel.lane_float.empty() ? 0.0 : 100.0 * static_cast<double>(fl) / static_cast<double>(sel.lane_float.size()),
+               sel.lane_float.empty() ? 0.0
+                                      : 100.0 * static_cast<double>(fl) / static_cast<double>(sel.lane_float.size()),
                sel.accuracy, static_cast<long long>(sel.blocks_forced));
 }
 

@@ -26,12 +26,13 @@ struct Axis {
   bool structural = false;
 };
 
-const char* const kMapKeys[] = {"contact.k",       "contact.kstar",   "damping.xi1", "contact.a",
-                                "beam1.h",         "excitation.accel", "excitation.disp", "contact.c"};
+const char* const kMapKeys[] = {"contact.k", "contact.kstar",    "damping.xi1",     "contact.a",
+                                "beam1.h",   "excitation.accel", "excitation.disp", "contact.c"};
 
 Axis parse_axis(const std::string& text, const char* option, const char* expect_key) {
   const auto colon = text.find(':');
-  if (colon == std::string::npos) throw UsageError(std::string(option) + " = '" + text + "': expected KEY:MIN:MAX:COUNT");
+  if (colon == std::string::npos)
+    throw UsageError(std::string(option) + " = '" + text + "': expected KEY:MIN:MAX:COUNT");
   Axis a;
   a.key = text.substr(0, colon);
   if (expect_key && a.key != expect_key)
@@ -77,7 +78,8 @@ Command add_map_command(CLI::App& app) {
     AnalysisConfig analysis;
   };
   auto opt = std::make_shared<MapOptions>();
-  CLI::App* sub = app.add_subcommand("map", "2-D chart of period, impacts and Lyapunov exponent over (omega*, parameter)");
+  CLI::App* sub =
+      app.add_subcommand("map", "2-D chart of period, impacts and Lyapunov exponent over (omega*, parameter)");
   opt->params.add_to(*sub);
   opt->run.add_to(*sub);
   sub->add_option("--x", opt->x, "omega:MIN:MAX:NX")->required();

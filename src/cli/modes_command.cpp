@@ -38,9 +38,10 @@ void print_json(const ModeSet& ms) {
               ms.params.total_length(), ms.params.modes);
   for (int s = 0; s < 2; ++s) {
     const StateModes& st = ms.state[s];
-    std::printf("%s{\"omega_star\": %s, \"omega_rad_s\": %s, \"gamma\": %s, \"psi\": %s, \"orthonormality_error\": %.3g}",
-                s ? ", " : "", json_array(st.omega, 1 / ms.omega1).c_str(), json_array(st.omega).c_str(),
-                json_array(st.gamma).c_str(), json_array(st.psi).c_str(), ms.orthonormality_error(s));
+    std::printf(
+        "%s{\"omega_star\": %s, \"omega_rad_s\": %s, \"gamma\": %s, \"psi\": %s, \"orthonormality_error\": %.3g}",
+        s ? ", " : "", json_array(st.omega, 1 / ms.omega1).c_str(), json_array(st.omega).c_str(),
+        json_array(st.gamma).c_str(), json_array(st.psi).c_str(), ms.orthonormality_error(s));
   }
   std::printf("], \"T01\": [");
   for (int p = 0; p < ms.T01.rows(); ++p) {

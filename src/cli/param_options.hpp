@@ -14,7 +14,7 @@ namespace vs::cli {
 struct ParamOptions {
   std::string preset, config;
   std::vector<std::string> sets;
-  std::string modes;       ///< empty: keep model.modes; a number; or "auto" where allow_auto_modes
+  std::string modes;             ///< empty: keep model.modes; a number; or "auto" where allow_auto_modes
   bool allow_auto_modes = false; ///< the command chooses the mode count itself for --modes auto (sweep)
 
   void add_to(CLI::App& app);

@@ -35,7 +35,8 @@ SweepSpec RunOptions::spec(bool allow_auto) const {
     throw UsageError("--record = " + std::to_string(record) + ": must be in [1, 1e8] periods");
   if (steps < 4 || steps > 100000)
     throw UsageError("--steps-per-period = " + std::to_string(steps) + ": must be in [4, 100000]");
-  if (threads < 0 || threads > 4096) throw UsageError("--threads = " + std::to_string(threads) + ": must be in [0, 4096]");
+  if (threads < 0 || threads > 4096)
+    throw UsageError("--threads = " + std::to_string(threads) + ": must be in [0, 4096]");
   s.kernel.transient = transient;
   s.kernel.record = record;
   s.kernel.steps_per_period = steps;
@@ -47,8 +48,11 @@ SweepSpec RunOptions::spec(bool allow_auto) const {
   else
     throw UsageError("--precision = " + precision +
                      (allow_auto ? ": must be double, float or auto" : ": must be double or float"));
-  const std::pair<const char*, Target> names[] = {
-      {"best", Target::Best}, {"scalar", Target::Scalar}, {"sse2", Target::SSE2}, {"avx2", Target::AVX2}, {"avx512", Target::AVX512}};
+  const std::pair<const char*, Target> names[] = {{"best", Target::Best},
+                                                  {"scalar", Target::Scalar},
+                                                  {"sse2", Target::SSE2},
+                                                  {"avx2", Target::AVX2},
+                                                  {"avx512", Target::AVX512}};
   bool found = false;
   for (const auto& [name, t] : names)
     if (target == name) s.target = t, found = true;

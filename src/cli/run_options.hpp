@@ -26,7 +26,7 @@ struct RunOptions {
   /// Validated kernel settings; throws UsageError. With allow_auto, --precision auto is accepted (and gives Double:
   /// the caller chooses per block).
   SweepSpec spec(bool allow_auto = false) const;
-  ModalSource modal(const Params& p) const;      ///< exact modes of p, or the --modal file
+  ModalSource modal(const Params& p) const; ///< exact modes of p, or the --modal file
 };
 
 /// --backend cpu|cuda; UsageError for another name, a build without CUDA, or no usable CUDA device.

@@ -85,7 +85,8 @@ void print_bands(const std::vector<Band>& bands) {
 }
 
 std::vector<double> frequencies(const SweepOptions& o) {
-  if (o.omega.empty() == o.omega_list.empty()) throw UsageError("give exactly one of --omega MIN:MAX:COUNT and --omega-list");
+  if (o.omega.empty() == o.omega_list.empty())
+    throw UsageError("give exactly one of --omega MIN:MAX:COUNT and --omega-list");
   std::vector<double> w;
   try {
     w = o.omega.empty() ? parse_number_list(o.omega_list, "--omega-list") : parse_omega_grid(o.omega);
@@ -178,8 +179,9 @@ Command add_sweep_command(CLI::App& app) {
             const ProgressFn progress = [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); };
             PrecisionSelection precision_auto;
             const SweepResult r =
-                auto_precision ? run_sweep_auto_precision(src.model, lanes, spec, opt->autos.precision, stop_requested(),
-                                                          progress, K > 1 ? &starts : nullptr, precision_auto)
+                auto_precision
+                    ? run_sweep_auto_precision(src.model, lanes, spec, opt->autos.precision, stop_requested(), progress,
+                                               K > 1 ? &starts : nullptr, precision_auto)
                 : opt->continuation.empty()
                     ? run_sweep(src.model, lanes, spec, stop_requested(), progress, K > 1 ? &starts : nullptr)
                     : run_continuation(src.model, lanes, C * K, opt->continuation == "up", spec, stop_requested(),
@@ -237,7 +239,9 @@ Command add_sweep_command(CLI::App& app) {
               std::fprintf(stderr, "%lld lanes, %lld impacts, %.2f s (%s, %s)%s\n",
                            static_cast<long long>(r.lanes_done), static_cast<long long>(r.lanes.impacts.size()),
                            r.seconds, spec.backend == Backend::Cuda ? "cuda" : target_name(spec.target).c_str(),
-                           auto_precision ? "auto" : spec.precision == Precision::Double ? "double" : "float",
+                           auto_precision                        ? "auto"
+                           : spec.precision == Precision::Double ? "double"
+                                                                 : "float",
                            failed ? ", some lanes failed: see /lane_status" : "");
             if (!r.complete) {
               std::fprintf(stderr, "vibrosweep: interrupted; %lld of %zu lanes kept in %s (complete = 0)\n",

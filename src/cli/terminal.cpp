@@ -16,9 +16,13 @@ extern "C" void on_stop_signal(int sig) {
 }
 } // namespace
 
-std::atomic<bool>& stop_requested() { return g_stop; }
+std::atomic<bool>& stop_requested() {
+  return g_stop;
+}
 
-int stop_signal() { return g_signal; }
+int stop_signal() {
+  return g_signal;
+}
 
 void install_stop_handlers() {
   struct sigaction sa {};

@@ -20,7 +20,7 @@ class ProgressBar {
 public:
   ProgressBar(bool quiet, double work_per_item, const char* unit);
   void update(int64_t done, int64_t total, double seconds); ///< redraws the line
-  void finish();                                             ///< ends the line
+  void finish();                                            ///< ends the line
 
 private:
   bool active_;

@@ -5,7 +5,9 @@
 namespace vs {
 
 namespace {
-std::vector<double> as_doubles(const auto& v) { return std::vector<double>(v.begin(), v.end()); }
+std::vector<double> as_doubles(const auto& v) {
+  return std::vector<double>(v.begin(), v.end());
+}
 } // namespace
 
 void write_mode_selection(H5Writer& w, const ModeSelection& s) {

@@ -29,8 +29,7 @@ std::string hdf5_reason() {
   H5Ewalk2(
       H5E_DEFAULT, H5E_WALK_DOWNWARD,
       [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
-        if (e->desc != nullptr && *e->desc != '\0')
-          *static_cast<std::string*>(out) = e->desc;
+        if (e->desc != nullptr && *e->desc != '\0') *static_cast<std::string*>(out) = e->desc;
         return 0;
       },
       &reason);
@@ -53,8 +52,7 @@ class Hid {
 public:
   Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
   ~Hid() {
-    if (id_ >= 0)
-      close_(id_);
+    if (id_ >= 0) close_(id_);
   }
   Hid(Hid&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
   Hid(const Hid&) = delete;
@@ -106,22 +104,17 @@ template <H5Scalar T> bool converts_exactly(hid_t t) {
 std::string describe(hid_t t) {
   const std::string bits = std::to_string(8 * H5Tget_size(t));
   switch (H5Tget_class(t)) {
-  case H5T_FLOAT:
-    return "float" + bits;
-  case H5T_INTEGER:
-    return (H5Tget_sign(t) == H5T_SGN_2 ? "int" : "uint") + bits;
-  case H5T_STRING:
-    return "string";
-  default:
-    return "a non-numeric type";
+  case H5T_FLOAT: return "float" + bits;
+  case H5T_INTEGER: return (H5Tget_sign(t) == H5T_SGN_2 ? "int" : "uint") + bits;
+  case H5T_STRING: return "string";
+  default: return "a non-numeric type";
   }
 }
 
 // "[a, b]" of a shape.
 template <class Int> std::string shape_text(std::span<const Int> dims) {
   std::string s = "[";
-  for (std::size_t i = 0; i < dims.size(); ++i)
-    s += (i ? ", " : "") + std::to_string(dims[i]);
+  for (std::size_t i = 0; i < dims.size(); ++i) s += (i ? ", " : "") + std::to_string(dims[i]);
   return s + "]";
 }
 
@@ -142,8 +135,7 @@ bool exists(hid_t file, const std::string& path) {
       H5Eclear2(H5E_DEFAULT);
       return false;
     }
-    if (next == std::string::npos)
-      break;
+    if (next == std::string::npos) break;
     pos = next + 1;
   }
   return true;
@@ -152,14 +144,13 @@ bool exists(hid_t file, const std::string& path) {
 // A link-creation property list that creates missing intermediate groups.
 Hid intermediate_groups() {
   Hid lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
-  if (lcpl.ok())
-    H5Pset_create_intermediate_group(lcpl, 1);
+  if (lcpl.ok()) H5Pset_create_intermediate_group(lcpl, 1);
   return lcpl;
 }
 
 // Replaces attribute name on obj by one of the given type and space holding buf (unread if space is empty).
-void write_attr(const std::string& file, const std::string& object, hid_t obj, const std::string& name,
-                hid_t stored, hid_t memory, hid_t space, const void* buf) {
+void write_attr(const std::string& file, const std::string& object, hid_t obj, const std::string& name, hid_t stored,
+                hid_t memory, hid_t space, const void* buf) {
   const std::string what = "attribute '" + name + "'";
   if (H5Aexists(obj, name.c_str()) > 0 && H5Adelete(obj, name.c_str()) < 0)
     throw fail_hdf5(file, object, "cannot replace " + what);
@@ -173,21 +164,16 @@ void write_attr(const std::string& file, const std::string& object, hid_t obj, c
 void check_writable(const std::string& path) {
   namespace fs = std::filesystem;
   const auto refuse = [&](const std::string& why) { return IoError("cannot write '" + path + "': " + why); };
-  if (path.empty())
-    throw refuse("empty path");
+  if (path.empty()) throw refuse("empty path");
   std::error_code ec;
   const fs::path p(path);
   const fs::file_status st = fs::status(p, ec);
-  if (fs::is_directory(st))
-    throw refuse("it is a directory");
-  if (fs::exists(st) && !fs::is_regular_file(st))
-    throw refuse("it exists and is not a regular file");
+  if (fs::is_directory(st)) throw refuse("it is a directory");
+  if (fs::exists(st) && !fs::is_regular_file(st)) throw refuse("it exists and is not a regular file");
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   const fs::file_status dst = fs::status(dir, ec);
-  if (!fs::exists(dst))
-    throw refuse("directory '" + dir.string() + "' does not exist");
-  if (!fs::is_directory(dst))
-    throw refuse("'" + dir.string() + "' is not a directory");
+  if (!fs::exists(dst)) throw refuse("directory '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(dst)) throw refuse("'" + dir.string() + "' is not a directory");
   if (access(dir.c_str(), W_OK | X_OK) != 0)
     throw refuse("directory '" + dir.string() + "' is not writable (" + std::strerror(errno) + ")");
 }
@@ -199,8 +185,7 @@ H5Writer::H5Writer(std::string path) : path_(std::move(path)) {
   check_writable(path_);
   partial_ = path_ + ".partial-" + std::to_string(getpid());
   file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file_ < 0)
-    throw fail_hdf5(path_, partial_, "cannot create the partial file");
+  if (file_ < 0) throw fail_hdf5(path_, partial_, "cannot create the partial file");
 }
 
 H5Writer::~H5Writer() {
@@ -211,8 +196,7 @@ H5Writer::~H5Writer() {
 }
 
 std::int64_t H5Writer::file() const {
-  if (file_ < 0)
-    throw IoError(path_ + ": written to after commit");
+  if (file_ < 0) throw IoError(path_ + ": written to after commit");
   return file_;
 }
 
@@ -221,19 +205,15 @@ void H5Writer::write_array(const std::string& name, std::span<const T> v, std::s
                            const Chunking& layout) {
   const std::string obj = absolute(name);
   std::size_t count = 1;
-  for (const std::size_t d : dims)
-    count *= d;
-  if (obj == "/")
-    throw fail(path_, obj, "a dataset needs a name");
-  if (v.size() != count)
-    throw fail(path_, obj, std::to_string(v.size()) + " values for shape " + shape_text(dims));
+  for (const std::size_t d : dims) count *= d;
+  if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
+  if (v.size() != count) throw fail(path_, obj, std::to_string(v.size()) + " values for shape " + shape_text(dims));
   if (layout.deflate < 0 || layout.deflate > 9)
     throw fail(path_, obj, "deflate level " + std::to_string(layout.deflate) + " is not in 0..9");
   const std::vector<hsize_t> hdims(dims.begin(), dims.end());
   Hid space(H5Screate_simple(static_cast<int>(hdims.size()), hdims.data(), nullptr), H5Sclose);
   Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!space.ok() || !dcpl.ok())
-    throw fail_hdf5(path_, obj, "cannot describe the dataset");
+  if (!space.ok() || !dcpl.ok()) throw fail_hdf5(path_, obj, "cannot describe the dataset");
   if (layout.chunk > 0 && count > 0) {
     const hsize_t chunk = std::min<hsize_t>(layout.chunk, count);
     if (H5Pset_chunk(dcpl, 1, &chunk) < 0 || (layout.deflate > 0 && H5Pset_deflate(dcpl, layout.deflate) < 0))
@@ -241,20 +221,17 @@ void H5Writer::write_array(const std::string& name, std::span<const T> v, std::s
   }
   const Hid lcpl = intermediate_groups();
   Hid dset(H5Dcreate2(file(), obj.c_str(), H5Type<T>::stored(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
-  if (!dset.ok())
-    throw fail_hdf5(path_, obj, "cannot create the dataset");
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
   if (count > 0 && H5Dwrite(dset, H5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     throw fail_hdf5(path_, obj, "cannot write the dataset");
 }
 
 void H5Writer::write_strings(const std::string& name, const std::vector<std::string>& v) {
   const std::string obj = absolute(name);
-  if (obj == "/")
-    throw fail(path_, obj, "a dataset needs a name");
+  if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
   std::vector<const char*> ptrs;
   for (const std::string& s : v) {
-    if (s.find('\0') != std::string::npos)
-      throw fail(path_, obj, "a string contains a NUL character");
+    if (s.find('\0') != std::string::npos) throw fail(path_, obj, "a string contains a NUL character");
     ptrs.push_back(s.c_str());
   }
   const hsize_t n = v.size();
@@ -264,8 +241,7 @@ void H5Writer::write_strings(const std::string& name, const std::vector<std::str
   H5Tset_cset(type, H5T_CSET_UTF8);
   const Hid lcpl = intermediate_groups();
   Hid dset(H5Dcreate2(file(), obj.c_str(), type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  if (!dset.ok())
-    throw fail_hdf5(path_, obj, "cannot create the dataset");
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
   if (n > 0 && H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
     throw fail_hdf5(path_, obj, "cannot write the dataset");
 }
@@ -278,24 +254,20 @@ void H5Writer::write_vector(const std::string& name, std::span<const float> v, c
   const std::size_t dims[] = {v.size()};
   write_array(name, v, dims, layout);
 }
-void H5Writer::write_vector(const std::string& name, std::span<const std::int32_t> v,
-                            const Chunking& layout) {
+void H5Writer::write_vector(const std::string& name, std::span<const std::int32_t> v, const Chunking& layout) {
   const std::size_t dims[] = {v.size()};
   write_array(name, v, dims, layout);
 }
-void H5Writer::write_vector(const std::string& name, std::span<const std::int64_t> v,
-                            const Chunking& layout) {
+void H5Writer::write_vector(const std::string& name, std::span<const std::int64_t> v, const Chunking& layout) {
   const std::size_t dims[] = {v.size()};
   write_array(name, v, dims, layout);
 }
 
-void H5Writer::write_matrix(const std::string& name, std::span<const double> v, std::size_t rows,
-                            std::size_t cols) {
+void H5Writer::write_matrix(const std::string& name, std::span<const double> v, std::size_t rows, std::size_t cols) {
   const std::size_t dims[] = {rows, cols};
   write_array(name, v, dims, {});
 }
-void H5Writer::write_matrix(const std::string& name, std::span<const float> v, std::size_t rows,
-                            std::size_t cols) {
+void H5Writer::write_matrix(const std::string& name, std::span<const float> v, std::size_t rows, std::size_t cols) {
   const std::size_t dims[] = {rows, cols};
   write_array(name, v, dims, {});
 }
@@ -314,14 +286,12 @@ std::int64_t H5Writer::open_object(const std::string& object) {
   const std::string obj = absolute(object);
   if (exists(file(), obj)) {
     const hid_t id = H5Oopen(file(), obj.c_str(), H5P_DEFAULT);
-    if (id < 0)
-      throw fail_hdf5(path_, obj, "cannot open");
+    if (id < 0) throw fail_hdf5(path_, obj, "cannot open");
     return id;
   }
   const Hid lcpl = intermediate_groups();
   const hid_t id = H5Gcreate2(file(), obj.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT);
-  if (id < 0)
-    throw fail_hdf5(path_, obj, "cannot create the group");
+  if (id < 0) throw fail_hdf5(path_, obj, "cannot create the group");
   return id;
 }
 
@@ -349,8 +319,7 @@ void H5Writer::set_string_attr(const std::string& object, const std::string& nam
   write_attr(path_, absolute(object), obj, name, type, type, space, &text);
 }
 
-void H5Writer::set_doubles_attr(const std::string& object, const std::string& name,
-                                std::span<const double> values) {
+void H5Writer::set_doubles_attr(const std::string& object, const std::string& name, std::span<const double> values) {
   Hid obj(open_object(object), H5Oclose);
   const hsize_t n = values.size();
   Hid space(n > 0 ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_NULL), H5Sclose);
@@ -394,18 +363,14 @@ H5Reader::H5Reader(std::string path) : path_(std::move(path)) {
   silence_hdf5();
   std::error_code ec;
   const auto st = std::filesystem::status(path_, ec);
-  if (!std::filesystem::exists(st))
-    throw IoError(path_ + ": no such file");
-  if (std::filesystem::is_directory(st))
-    throw IoError(path_ + ": is a directory, not an HDF5 file");
+  if (!std::filesystem::exists(st)) throw IoError(path_ + ": no such file");
+  if (std::filesystem::is_directory(st)) throw IoError(path_ + ": is a directory, not an HDF5 file");
   file_ = H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file_ < 0)
-    throw IoError(path_ + ": cannot open as an HDF5 file (" + hdf5_reason() + ")");
+  if (file_ < 0) throw IoError(path_ + ": cannot open as an HDF5 file (" + hdf5_reason() + ")");
 }
 
 H5Reader::~H5Reader() {
-  if (file_ >= 0)
-    H5Fclose(file_);
+  if (file_ >= 0) H5Fclose(file_);
 }
 
 bool H5Reader::has(const std::string& object) const {
@@ -413,8 +378,7 @@ bool H5Reader::has(const std::string& object) const {
 }
 
 bool H5Reader::has_attr(const std::string& object, const std::string& name) const {
-  if (!has(object))
-    return false;
+  if (!has(object)) return false;
   Hid obj(H5Oopen(file_, absolute(object).c_str(), H5P_DEFAULT), H5Oclose);
   const bool found = obj.ok() && H5Aexists(obj, name.c_str()) > 0;
   H5Eclear2(H5E_DEFAULT);
@@ -424,18 +388,14 @@ bool H5Reader::has_attr(const std::string& object, const std::string& name) cons
 template <H5Scalar T>
 Array2<T> H5Reader::read_array(const std::string& name, int rank, const std::size_t* expected) const {
   const std::string obj = absolute(name);
-  if (!has(obj))
-    throw fail(path_, obj, "missing dataset");
+  if (!has(obj)) throw fail(path_, obj, "missing dataset");
   Hid dset(H5Oopen(file_, obj.c_str(), H5P_DEFAULT), H5Oclose);
-  if (!dset.ok())
-    throw fail_hdf5(path_, obj, "cannot open");
-  if (H5Iget_type(dset) != H5I_DATASET)
-    throw fail(path_, obj, "is not a dataset");
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot open");
+  if (H5Iget_type(dset) != H5I_DATASET) throw fail(path_, obj, "is not a dataset");
   Hid space(H5Dget_space(dset), H5Sclose);
   Hid type(H5Dget_type(dset), H5Tclose);
   const int stored_rank = space.ok() ? H5Sget_simple_extent_ndims(space) : -1;
-  if (stored_rank < 0 || !type.ok())
-    throw fail_hdf5(path_, obj, "cannot query the dataset");
+  if (stored_rank < 0 || !type.ok()) throw fail_hdf5(path_, obj, "cannot query the dataset");
   if (stored_rank != rank)
     throw fail(path_, obj, "has rank " + std::to_string(stored_rank) + ", expected " + std::to_string(rank));
   hsize_t dims[2] = {0, 0};
@@ -446,8 +406,7 @@ Array2<T> H5Reader::read_array(const std::string& name, int rank, const std::siz
                "has shape " + shape_text(shape) + ", expected " +
                    shape_text(std::span<const std::size_t>(expected, rank)));
   if (!converts_exactly<T>(type))
-    throw fail(path_, obj,
-               "is stored as " + describe(type) + ", which does not convert exactly to " + H5Type<T>::name);
+    throw fail(path_, obj, "is stored as " + describe(type) + ", which does not convert exactly to " + H5Type<T>::name);
   Array2<T> a;
   a.rows = dims[0];
   a.cols = rank == 2 ? dims[1] : 1;
@@ -461,8 +420,7 @@ template <H5Scalar T> std::vector<T> H5Reader::read_vector(const std::string& na
   return read_array<T>(name, 1, nullptr).data;
 }
 
-template <H5Scalar T>
-std::vector<T> H5Reader::read_vector(const std::string& name, std::size_t expected) const {
+template <H5Scalar T> std::vector<T> H5Reader::read_vector(const std::string& name, std::size_t expected) const {
   return read_array<T>(name, 1, &expected).data;
 }
 
@@ -476,10 +434,10 @@ Array2<T> H5Reader::read_matrix(const std::string& name, std::size_t rows, std::
   return read_array<T>(name, 2, expected);
 }
 
-#define VS_H5_READERS(T)                                                                                     \
-  template std::vector<T> H5Reader::read_vector<T>(const std::string&) const;                                \
-  template std::vector<T> H5Reader::read_vector<T>(const std::string&, std::size_t) const;                   \
-  template Array2<T> H5Reader::read_matrix<T>(const std::string&) const;                                     \
+#define VS_H5_READERS(T)                                                                                               \
+  template std::vector<T> H5Reader::read_vector<T>(const std::string&) const;                                          \
+  template std::vector<T> H5Reader::read_vector<T>(const std::string&, std::size_t) const;                             \
+  template Array2<T> H5Reader::read_matrix<T>(const std::string&) const;                                               \
   template Array2<T> H5Reader::read_matrix<T>(const std::string&, std::size_t, std::size_t) const;
 VS_H5_READERS(double)
 VS_H5_READERS(float)
@@ -489,16 +447,14 @@ VS_H5_READERS(std::int64_t)
 
 std::int64_t H5Reader::open_attr(const std::string& object, const std::string& name) const {
   const std::string obj = absolute(object);
-  if (!has(obj))
-    throw fail(path_, obj, "missing object (looking for its attribute '" + name + "')");
+  if (!has(obj)) throw fail(path_, obj, "missing object (looking for its attribute '" + name + "')");
   Hid o(H5Oopen(file_, obj.c_str(), H5P_DEFAULT), H5Oclose);
   if (!o.ok() || H5Aexists(o, name.c_str()) <= 0) {
     H5Eclear2(H5E_DEFAULT);
     throw fail(path_, obj, "missing attribute '" + name + "'");
   }
   const hid_t attr = H5Aopen(o, name.c_str(), H5P_DEFAULT);
-  if (attr < 0)
-    throw fail_hdf5(path_, obj, "cannot open attribute '" + name + "'");
+  if (attr < 0) throw fail_hdf5(path_, obj, "cannot open attribute '" + name + "'");
   return attr;
 }
 
@@ -512,8 +468,7 @@ std::vector<T> read_numeric_attr(const std::string& file, const std::string& obj
   Hid space(H5Aget_space(attr), H5Sclose);
   Hid type(H5Aget_type(attr), H5Tclose);
   const hssize_t n = space.ok() ? H5Sget_simple_extent_npoints(space) : -1;
-  if (n < 0 || !type.ok())
-    throw fail_hdf5(file, object, "cannot query " + what);
+  if (n < 0 || !type.ok()) throw fail_hdf5(file, object, "cannot query " + what);
   if (H5Sget_simple_extent_ndims(space) > 1 || (single && n != 1))
     throw fail(file, object,
                what + " holds " + std::to_string(n) + " values in rank " +
@@ -521,8 +476,7 @@ std::vector<T> read_numeric_attr(const std::string& file, const std::string& obj
                    (single ? "one value" : "a vector"));
   if (!converts_exactly<T>(type))
     throw fail(file, object,
-               what + " is stored as " + describe(type) + ", which does not convert exactly to " +
-                   H5Type<T>::name);
+               what + " is stored as " + describe(type) + ", which does not convert exactly to " + H5Type<T>::name);
   std::vector<T> values(static_cast<std::size_t>(n));
   if (n > 0 && H5Aread(attr, H5Type<T>::memory(), values.data()) < 0)
     throw fail_hdf5(file, object, "cannot read " + what);
@@ -552,28 +506,23 @@ std::string H5Reader::read_string_attr(const std::string& object, const std::str
   Hid attr(open_attr(object, name), H5Aclose);
   Hid space(H5Aget_space(attr), H5Sclose);
   Hid type(H5Aget_type(attr), H5Tclose);
-  if (!space.ok() || !type.ok())
-    throw fail_hdf5(path_, obj, "cannot query " + what);
+  if (!space.ok() || !type.ok()) throw fail_hdf5(path_, obj, "cannot query " + what);
   if (H5Tget_class(type) != H5T_STRING)
     throw fail(path_, obj, what + " is stored as " + describe(type) + ", expected a string");
   if (H5Sget_simple_extent_npoints(space) != 1)
     throw fail(path_, obj,
-               what + " holds " + std::to_string(H5Sget_simple_extent_npoints(space)) +
-                   " strings, expected one");
+               what + " holds " + std::to_string(H5Sget_simple_extent_npoints(space)) + " strings, expected one");
   if (H5Tis_variable_str(type) > 0) {
     char* text = nullptr;
-    if (H5Aread(attr, type, &text) < 0)
-      throw fail_hdf5(path_, obj, "cannot read " + what);
+    if (H5Aread(attr, type, &text) < 0) throw fail_hdf5(path_, obj, "cannot read " + what);
     std::string value = text != nullptr ? text : "";
     H5free_memory(text);
     return value;
   }
   std::string value(H5Tget_size(type), '\0');
-  if (H5Aread(attr, type, value.data()) < 0)
-    throw fail_hdf5(path_, obj, "cannot read " + what);
+  if (H5Aread(attr, type, value.data()) < 0) throw fail_hdf5(path_, obj, "cannot read " + what);
   value.resize(std::strlen(value.c_str()));
-  if (H5Tget_strpad(type) == H5T_STR_SPACEPAD)
-    value.erase(value.find_last_not_of(' ') + 1);
+  if (H5Tget_strpad(type) == H5T_STR_SPACEPAD) value.erase(value.find_last_not_of(' ') + 1);
   return value;
 }
 

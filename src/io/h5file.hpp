@@ -18,8 +18,8 @@ struct IoError : std::runtime_error {
 
 /// The element types of the datasets H5Writer writes and H5Reader reads.
 template <class T>
-concept H5Scalar = std::same_as<T, double> || std::same_as<T, float> || std::same_as<T, std::int32_t> ||
-    std::same_as<T, std::int64_t>;
+concept H5Scalar =
+    std::same_as<T, double> || std::same_as<T, float> || std::same_as<T, std::int32_t> || std::same_as<T, std::int64_t>;
 
 /// A row-major 2-D array: the in-memory form of a 2-D dataset.
 template <H5Scalar T> struct Array2 {
@@ -66,11 +66,9 @@ public:
   /// Writes a rows x cols float dataset from row-major values.
   void write_matrix(const std::string& name, std::span<const float> v, std::size_t rows, std::size_t cols);
   /// Writes a rows x cols int32 dataset from row-major values.
-  void write_matrix(const std::string& name, std::span<const std::int32_t> v, std::size_t rows,
-                    std::size_t cols);
+  void write_matrix(const std::string& name, std::span<const std::int32_t> v, std::size_t rows, std::size_t cols);
   /// Writes a rows x cols int64 dataset from row-major values.
-  void write_matrix(const std::string& name, std::span<const std::int64_t> v, std::size_t rows,
-                    std::size_t cols);
+  void write_matrix(const std::string& name, std::span<const std::int64_t> v, std::size_t rows, std::size_t cols);
 
   /// Sets a double attribute on object ("/" is the root; a missing object is created as a group).
   void set_double_attr(const std::string& object, const std::string& name, double value);
@@ -127,8 +125,7 @@ public:
   /// Reads a 2-D dataset.
   template <H5Scalar T> Array2<T> read_matrix(const std::string& name) const;
   /// Reads a 2-D dataset that must have the shape rows x cols.
-  template <H5Scalar T>
-  Array2<T> read_matrix(const std::string& name, std::size_t rows, std::size_t cols) const;
+  template <H5Scalar T> Array2<T> read_matrix(const std::string& name, std::size_t rows, std::size_t cols) const;
 
   /// Reads a floating-point attribute holding one value.
   double read_double_attr(const std::string& object, const std::string& name) const;
@@ -140,8 +137,7 @@ public:
   std::vector<double> read_doubles_attr(const std::string& object, const std::string& name) const;
 
 private:
-  template <H5Scalar T>
-  Array2<T> read_array(const std::string& name, int rank, const std::size_t* expected) const;
+  template <H5Scalar T> Array2<T> read_array(const std::string& name, int rank, const std::size_t* expected) const;
   std::int64_t open_attr(const std::string& object, const std::string& name) const; ///< a new handle
 
   std::string path_;

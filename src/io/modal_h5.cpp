@@ -41,22 +41,19 @@ public:
 
   double finite_attr(const std::string& name) const {
     const double v = r_.read_double_attr("/", name);
-    if (!std::isfinite(v))
-      throw error("/", "attribute '" + name + "' is not finite");
+    if (!std::isfinite(v)) throw error("/", "attribute '" + name + "' is not finite");
     return v;
   }
 
   double positive_attr(const std::string& name) const {
     const double v = finite_attr(name);
-    if (!(v > 0))
-      throw error("/", "attribute '" + name + "' = " + num(v) + " must be > 0");
+    if (!(v > 0)) throw error("/", "attribute '" + name + "' = " + num(v) + " must be > 0");
     return v;
   }
 
   void finite(const std::string& object, const std::vector<double>& v) const {
     for (std::size_t i = 0; i < v.size(); ++i)
-      if (!std::isfinite(v[i]))
-        throw error(object, "value " + std::to_string(i) + " is not finite");
+      if (!std::isfinite(v[i])) throw error(object, "value " + std::to_string(i) + " is not finite");
   }
 
   std::vector<double> finite_vector(const std::string& object, std::size_t n) const {
@@ -69,11 +66,10 @@ public:
   std::vector<double> frequencies(const std::string& object, std::size_t n) const {
     std::vector<double> w = finite_vector(object, n);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!(w[i] > 0))
-        throw error(object, "value " + std::to_string(i) + " = " + num(w[i]) + " must be > 0");
+      if (!(w[i] > 0)) throw error(object, "value " + std::to_string(i) + " = " + num(w[i]) + " must be > 0");
       if (i > 0 && w[i] < w[i - 1])
-        throw error(object, "not ascending at value " + std::to_string(i) + " (" + num(w[i - 1]) + " then " +
-                                num(w[i]) + ")");
+        throw error(object,
+                    "not ascending at value " + std::to_string(i) + " (" + num(w[i - 1]) + " then " + num(w[i]) + ")");
     }
     return w;
   }
@@ -82,14 +78,11 @@ public:
   std::size_t grid(double L) const {
     const std::vector<double> x = r_.read_vector<double>("/x");
     finite("/x", x);
-    if (x.size() < 2)
-      throw error("/x", "has " + std::to_string(x.size()) + " points, expected at least 2");
+    if (x.size() < 2) throw error("/x", "has " + std::to_string(x.size()) + " points, expected at least 2");
     for (std::size_t i = 1; i < x.size(); ++i)
-      if (!(x[i] > x[i - 1]))
-        throw error("/x", "not strictly ascending at value " + std::to_string(i));
+      if (!(x[i] > x[i - 1])) throw error("/x", "not strictly ascending at value " + std::to_string(i));
     if (x.front() < -kRelTol * L || x.back() > L * (1 + kRelTol))
-      throw error("/x",
-                  "spans [" + num(x.front()) + ", " + num(x.back()) + "], outside [0, L = " + num(L) + "]");
+      throw error("/x", "spans [" + num(x.front()) + ", " + num(x.back()) + "], outside [0, L = " + num(L) + "]");
     return x.size();
   }
 
@@ -118,11 +111,9 @@ private:
 
 } // namespace
 
-void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
-                    const std::string& params_toml) {
+void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points, const std::string& params_toml) {
   if (grid_points < 2)
-    throw std::invalid_argument("write_modal_h5: grid_points = " + std::to_string(grid_points) +
-                                " must be at least 2");
+    throw std::invalid_argument("write_modal_h5: grid_points = " + std::to_string(grid_points) + " must be at least 2");
   const ModalModel m = ms.modal();
   const auto n = static_cast<std::size_t>(m.modes);
   const auto g = static_cast<std::size_t>(grid_points);
@@ -139,8 +130,7 @@ void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
   w.set_string_attr("/", "params_toml", params_toml);
 
   std::vector<double> x(g);
-  for (std::size_t j = 0; j < g; ++j)
-    x[j] = m.L * static_cast<double>(j) / static_cast<double>(g - 1);
+  for (std::size_t j = 0; j < g; ++j) x[j] = m.L * static_cast<double>(j) / static_cast<double>(g - 1);
   x.back() = m.L;
   w.write_vector("/x", x);
 
@@ -148,8 +138,7 @@ void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
     const std::string grp = state_group(s);
     const StateModal& st = m.state[s];
     std::vector<double> star(n);
-    for (std::size_t i = 0; i < n; ++i)
-      star[i] = st.omega[i] / m.omega1;
+    for (std::size_t i = 0; i < n; ++i) star[i] = st.omega[i] / m.omega1;
     w.write_vector(grp + "/omega_rad_s", st.omega);
     w.write_vector(grp + "/omega_star", star);
     w.write_vector(grp + "/gamma", st.gamma);
@@ -158,8 +147,7 @@ void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
     w.write_vector(grp + "/Theta", st.Theta);
     std::vector<double> shapes(n * g);
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < g; ++j)
-        shapes[i * g + j] = ms.displacement(s, static_cast<int>(i), x[j]);
+      for (std::size_t j = 0; j < g; ++j) shapes[i * g + j] = ms.displacement(s, static_cast<int>(i), x[j]);
     w.write_matrix(grp + "/shapes", shapes, n, g);
   }
 
@@ -190,8 +178,7 @@ ModalModel read_modal_h5(const std::string& path) {
 
   const auto n = static_cast<std::size_t>(modes);
   const std::size_t g = v.grid(m.L);
-  for (int s = 0; s < 2; ++s)
-    m.state[s] = v.state(s, n, m.omega1, g);
+  for (int s = 0; s < 2; ++s) m.state[s] = v.state(s, n, m.omega1, g);
   if (std::abs(m.state[0].omega[0] - m.omega1) > kRelTol * m.omega1)
     throw v.error("/", "attribute 'omega1_rad_s' = " + num(m.omega1) +
                            " disagrees with /state0/omega_rad_s[0] = " + num(m.state[0].omega[0]));

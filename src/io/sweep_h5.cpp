@@ -54,13 +54,14 @@ void write_analysis(H5Writer& w, const std::vector<LaneAnalysis>& a, const std::
 
 } // namespace
 
-void write_sweep_h5(const std::string& path, const ModalModel& model, const SweepSpec& spec,
-                    const SweepResult& result, const SweepMeta& meta) {
+void write_sweep_h5(const std::string& path, const ModalModel& model, const SweepSpec& spec, const SweepResult& result,
+                    const SweepMeta& meta) {
   H5Writer w(path);
   const Chunking big{1 << 16, 4};
   const auto& imp = result.lanes.impacts;
   std::vector<double> t(imp.size()), I(imp.size()), d(imp.size());
-  for (size_t i = 0; i < imp.size(); ++i) t[i] = imp[i].time_star, I[i] = imp[i].impulse_star, d[i] = imp[i].duration_star;
+  for (size_t i = 0; i < imp.size(); ++i)
+    t[i] = imp[i].time_star, I[i] = imp[i].impulse_star, d[i] = imp[i].duration_star;
   w.write_vector("/omega_star", std::span<const double>(spec.omega_star));
   w.write_vector("/impacts/offsets", std::span<const int64_t>(result.lanes.offsets));
   w.write_vector("/impacts/time_star", std::span<const double>(t), big);
@@ -96,7 +97,9 @@ void write_sweep_h5(const std::string& path, const ModalModel& model, const Swee
   w.set_double_attr("/", "contact_k", model.k);
   w.set_int_attr("/", "modes", model.modes);
   w.set_string_attr("/", "precision",
-                    meta.precision_auto ? "auto" : spec.precision == Precision::Double ? "double" : "float");
+                    meta.precision_auto                   ? "auto"
+                    : spec.precision == Precision::Double ? "double"
+                                                          : "float");
   w.set_string_attr("/", "target", target_name(spec.target));
   w.set_string_attr("/", "backend", spec.backend == Backend::Cuda ? "cuda" : "cpu");
   if (!meta.device.empty()) w.set_string_attr("/", "device", meta.device);

@@ -26,8 +26,8 @@ struct SweepMeta {
   LaneLayout layout;
   const MultiStart* multistart = nullptr;
   std::string params_toml;
-  std::string modal_source;                         ///< "exact" or the modal file it was read from
-  std::string device;                               ///< the GPU's name (--backend cuda)
+  std::string modal_source;                            ///< "exact" or the modal file it was read from
+  std::string device;                                  ///< the GPU's name (--backend cuda)
   const std::vector<LaneAnalysis>* analysis = nullptr; ///< per-lane classification, if --analyze
   const std::vector<Band>* bands = nullptr;
   AnalysisConfig analysis_config;
@@ -36,7 +36,7 @@ struct SweepMeta {
 };
 
 /// Writes the sweep atomically; an incomplete result is committed with complete = 0.
-void write_sweep_h5(const std::string& path, const ModalModel& model, const SweepSpec& spec,
-                    const SweepResult& result, const SweepMeta& meta);
+void write_sweep_h5(const std::string& path, const ModalModel& model, const SweepSpec& spec, const SweepResult& result,
+                    const SweepMeta& meta);
 
 } // namespace vs

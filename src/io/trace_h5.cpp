@@ -19,7 +19,8 @@ void write_trace_h5(const std::string& path, const ModalModel& model, const Lane
   w.write_vector("/events/time_star", std::span<const double>(tr.switch_time_star));
   w.write_vector("/events/to_state", std::span<const int32_t>(tr.switch_to));
   std::vector<double> t, I, d;
-  for (const auto& r : tr.impacts.impacts) t.push_back(r.time_star), I.push_back(r.impulse_star), d.push_back(r.duration_star);
+  for (const auto& r : tr.impacts.impacts)
+    t.push_back(r.time_star), I.push_back(r.impulse_star), d.push_back(r.duration_star);
   w.write_vector("/impacts/time_star", std::span<const double>(t));
   w.write_vector("/impacts/impulse_star", std::span<const double>(I));
   w.write_vector("/impacts/duration_star", std::span<const double>(d));

@@ -63,7 +63,9 @@ BeamShape BeamMember::shape(double w, double theta) const {
   return sh;
 }
 
-double BeamShape::value(double s) const { return derivative(s, 0); }
+double BeamShape::value(double s) const {
+  return derivative(s, 0);
+}
 
 double BeamShape::derivative(double s, int order) const {
   const double x = beta * s, c = std::cos(x), sn = std::sin(x);

@@ -17,14 +17,14 @@ struct StateModal {
 
 /// Both states plus the projection between them and the scales used to nondimensionalize.
 struct ModalModel {
-  int modes = 0;           ///< N per state
-  StateModal state[2];     ///< S0 (free), S1 (in contact)
-  Eigen::MatrixXd T01;     ///< T01(p, q) = <M phi_q^(0), phi_p^(1)>; T10 = T01^T
-  double k = 0;            ///< contact stiffness (N/m)
-  double c = 0;            ///< clearance (m)
-  double omega1 = 0;       ///< fundamental of S0 (rad/s)
-  double k_b = 0;          ///< static centroid stiffness of S0 (N/m)
-  double L = 0;            ///< total length (m)
+  int modes = 0;       ///< N per state
+  StateModal state[2]; ///< S0 (free), S1 (in contact)
+  Eigen::MatrixXd T01; ///< T01(p, q) = <M phi_q^(0), phi_p^(1)>; T10 = T01^T
+  double k = 0;        ///< contact stiffness (N/m)
+  double c = 0;        ///< clearance (m)
+  double omega1 = 0;   ///< fundamental of S0 (rad/s)
+  double k_b = 0;      ///< static centroid stiffness of S0 (N/m)
+  double L = 0;        ///< total length (m)
 };
 
 } // namespace vs

@@ -13,8 +13,12 @@ namespace vs {
 namespace {
 
 // Local end coordinates (w, dw/ds) of each beam in terms of the body's (y, theta).
-Eigen::Matrix2d beam1_map(double half) { return (Eigen::Matrix2d() << 1, -half, 0, 1).finished(); }
-Eigen::Matrix2d beam2_map(double half) { return (Eigen::Matrix2d() << 1, half, 0, -1).finished(); }
+Eigen::Matrix2d beam1_map(double half) {
+  return (Eigen::Matrix2d() << 1, -half, 0, 1).finished();
+}
+Eigen::Matrix2d beam2_map(double half) {
+  return (Eigen::Matrix2d() << 1, half, 0, -1).finished();
+}
 
 Eigen::Matrix2d contact_stiffness(const Params& p, int s) {
   if (s == 0) return Eigen::Matrix2d::Zero();

@@ -14,7 +14,7 @@ namespace vs {
 struct BeamShape {
   double beta = 0, ell = 0;
   double a[4] = {0, 0, 0, 0};
-  double value(double s) const;           ///< W(s)
+  double value(double s) const;                 ///< W(s)
   double derivative(double s, int order) const; ///< d^order W / ds^order, order 0..3
 };
 
@@ -44,7 +44,7 @@ struct ModeSet {
 
   double displacement(int s, int mode, double x) const; ///< phi(x) over global x in [0, L]
   ModalModel modal() const;                             ///< what the kernel sees
-  double orthonormality_error(int s) const; ///< max |<M phi_p, phi_q> - delta_pq| over the state's modes
+  double orthonormality_error(int s) const;             ///< max |<M phi_p, phi_q> - delta_pq| over the state's modes
 };
 
 /// Solves both states for params.modes modes each. Throws std::runtime_error if a root cannot be isolated.

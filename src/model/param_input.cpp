@@ -80,8 +80,7 @@ constexpr std::array kKeys{
           d.kstar.reset();
         }},
     Key{"contact", "kstar", "", Rule::NonNegative, "k",
-        [](const Params&) -> std::optional<double> { return std::nullopt; },
-        [](Draft& d, double v) { d.kstar = v; }},
+        [](const Params&) -> std::optional<double> { return std::nullopt; }, [](Draft& d, double v) { d.kstar = v; }},
     field<&Params::contact, &Contact::a>("contact", "a", "m", Rule::OnBody),
     field<&Params::contact, &Contact::c>("contact", "c", "m", Rule::Finite),
     field<&Params::damping, &Damping::xi0>("damping", "xi0", "", Rule::DampingRatio),
@@ -96,8 +95,7 @@ constexpr std::array kKeys{
         [](Draft& d, double v) {
           d.p.excitation = {AmplitudeKind::Displacement, v};
         }},
-    Key{"model", "modes", "", Rule::ModeCount, "",
-        [](const Params& p) -> std::optional<double> { return p.modes; },
+    Key{"model", "modes", "", Rule::ModeCount, "", [](const Params& p) -> std::optional<double> { return p.modes; },
         [](Draft& d, double v) { d.p.modes = static_cast<int>(v); }},
 };
 
@@ -111,8 +109,7 @@ std::string number_text(double v) {
 // v as a TOML float literal that reads back exactly.
 std::string toml_float(double v) {
   std::string text = number_text(v);
-  if (text.find_first_of(".en") == std::string::npos)
-    text += ".0";
+  if (text.find_first_of(".en") == std::string::npos) text += ".0";
   return text;
 }
 
@@ -131,8 +128,7 @@ std::string section_list() {
 // Throws ParamError unless section names a known section.
 void require_section(std::string_view section) {
   for (const Key& key : kKeys)
-    if (key.section == section)
-      return;
+    if (key.section == section) return;
   throw ParamError("unknown section [" + std::string(section) + "]; valid sections: " + section_list());
 }
 
@@ -142,8 +138,7 @@ const Key& lookup(std::string_view section, std::string_view name) {
   std::string names;
   for (const Key& key : kKeys)
     if (key.section == section) {
-      if (key.name == name)
-        return key;
+      if (key.name == name) return key;
       names += (names.empty() ? "" : ", ") + std::string(key.name);
     }
   throw ParamError("unknown key " + std::string(section) + "." + std::string(name) + "; valid keys of [" +
@@ -153,8 +148,7 @@ const Key& lookup(std::string_view section, std::string_view name) {
 // Throws ParamError "key = value: what (unit)".
 [[noreturn]] void reject(const Key& key, const std::string& value, const std::string& what) {
   std::string message = key.full() + " = " + value + ": " + what;
-  if (!key.unit.empty())
-    message += " (" + std::string(key.unit) + ")";
+  if (!key.unit.empty()) message += " (" + std::string(key.unit) + ")";
   throw ParamError(message);
 }
 
@@ -168,48 +162,38 @@ void check(const Key& key, double v, const Params& p) {
   const auto fail = [&](const std::string& what) { reject(key, number_text(v), what); };
   switch (key.rule) {
   case Rule::Positive:
-    if (!(v > 0))
-      fail("must be > 0");
-    if (!std::isfinite(v))
-      fail("must be finite");
+    if (!(v > 0)) fail("must be > 0");
+    if (!std::isfinite(v)) fail("must be finite");
     break;
   case Rule::NonNegative:
-    if (!(v >= 0))
-      fail("must be >= 0");
-    if (!std::isfinite(v))
-      fail("must be finite");
+    if (!(v >= 0)) fail("must be >= 0");
+    if (!std::isfinite(v)) fail("must be finite");
     break;
   case Rule::Finite:
-    if (!std::isfinite(v))
-      fail("must be finite");
+    if (!std::isfinite(v)) fail("must be finite");
     break;
   case Rule::OnBody:
-    if (!(v >= 0 && v <= p.body.Lm))
-      fail("must be in [0, body.Lm] = [0, " + number_text(p.body.Lm) + "]");
+    if (!(v >= 0 && v <= p.body.Lm)) fail("must be in [0, body.Lm] = [0, " + number_text(p.body.Lm) + "]");
     break;
   case Rule::DampingRatio:
-    if (!(v >= 0 && v < 1))
-      fail("must be in [0, 1)");
+    if (!(v >= 0 && v < 1)) fail("must be in [0, 1)");
     break;
   case Rule::ModeCount:
-    if (!(v >= 1 && v <= kMaxModes))
-      fail("must be in " + mode_range());
+    if (!(v >= 1 && v <= kMaxModes)) fail("must be in " + mode_range());
     break;
   }
 }
 
 // A mode count as given (text for the message): an integer that fits an int; its range is validate's.
 double integer_value(const Key& key, std::optional<long long> n, const std::string& text) {
-  if (!n || *n < INT_MIN || *n > INT_MAX)
-    reject(key, text, "must be an integer in " + mode_range());
+  if (!n || *n < INT_MIN || *n > INT_MAX) reject(key, text, "must be an integer in " + mode_range());
   return static_cast<double>(*n);
 }
 
 // The value of one --set override, parsed for its key.
 double parse_number(const Key& key, std::string_view text) {
   std::string_view digits = text;
-  if (digits.starts_with('+') && !digits.substr(1).starts_with('-'))
-    digits.remove_prefix(1);
+  if (digits.starts_with('+') && !digits.substr(1).starts_with('-')) digits.remove_prefix(1);
   const char* end = digits.data() + digits.size();
   if (key.rule == Rule::ModeCount) {
     long long n = 0;
@@ -219,8 +203,7 @@ double parse_number(const Key& key, std::string_view text) {
   }
   double v = 0;
   const auto r = std::from_chars(digits.data(), end, v);
-  if (r.ec != std::errc{} || r.ptr != end)
-    reject(key, std::string(text), "must be a number");
+  if (r.ec != std::errc{} || r.ptr != end) reject(key, std::string(text), "must be a number");
   return v;
 }
 
@@ -237,18 +220,15 @@ double toml_number(const Key& key, const toml::node& node) {
     const auto* n = node.as_integer();
     return integer_value(key, n ? std::optional<long long>(n->get()) : std::nullopt, node_text(node));
   }
-  if (const auto* n = node.as_integer())
-    return static_cast<double>(n->get());
-  if (const auto* x = node.as_floating_point())
-    return x->get();
+  if (const auto* n = node.as_integer()) return static_cast<double>(n->get());
+  if (const auto* x = node.as_floating_point()) return x->get();
   reject(key, node_text(node), "must be a number");
 }
 
 // s without surrounding blanks.
 std::string_view trim(std::string_view s) {
   const auto first = s.find_first_not_of(" \t");
-  if (first == std::string_view::npos)
-    return {};
+  if (first == std::string_view::npos) return {};
   return s.substr(first, s.find_last_not_of(" \t") - first + 1);
 }
 
@@ -270,8 +250,7 @@ template <class F> decltype(auto) located(const std::string& path, const toml::s
 // The entries of a TOML config file.
 Source read_config(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw ParamError("cannot open config file '" + path + "'");
+  if (!in) throw ParamError("cannot open config file '" + path + "'");
   std::ostringstream text;
   text << in.rdbuf();
   toml::table root;
@@ -289,8 +268,8 @@ Source read_config(const std::string& path) {
     const toml::table& table = located(path, section.source(), [&]() -> const toml::table& {
       require_section(section.str());
       if (!node.is_table())
-        throw ParamError(std::string(section.str()) + " must be a section [" + std::string(section.str()) +
-                         "], not " + node_text(node));
+        throw ParamError(std::string(section.str()) + " must be a section [" + std::string(section.str()) + "], not " +
+                         node_text(node));
       return *node.as_table();
     });
     for (auto&& entry : table) {
@@ -312,8 +291,7 @@ Source read_sets(const std::vector<std::string>& sets) {
     const std::string_view text = item;
     const auto eq = text.find('=');
     const auto dot = text.find('.');
-    if (eq == std::string_view::npos || dot > eq)
-      throw ParamError("--set '" + item + "': expected section.key=value");
+    if (eq == std::string_view::npos || dot > eq) throw ParamError("--set '" + item + "': expected section.key=value");
     const Key& key = lookup(trim(text.substr(0, dot)), trim(text.substr(dot + 1, eq - dot - 1)));
     source.values.emplace_back(&key, parse_number(key, trim(text.substr(eq + 1))));
   }
@@ -333,11 +311,9 @@ void apply(Draft& d, const Source& source) {
 
 // The named preset; empty is paper2007.
 Params preset(const std::string& name) {
-  if (name.empty() || name == "paper2007")
-    return paper2007();
+  if (name.empty() || name == "paper2007") return paper2007();
   std::string list;
-  for (const std::string& known : preset_names())
-    list += (list.empty() ? "" : ", ") + known;
+  for (const std::string& known : preset_names()) list += (list.empty() ? "" : ", ") + known;
   throw ParamError("unknown preset '" + name + "'; valid presets: " + list);
 }
 
@@ -346,8 +322,7 @@ Params preset(const std::string& name) {
 Params load_params(const std::string& preset_name, const std::string& config_path,
                    const std::vector<std::string>& sets) {
   Draft d{preset(preset_name), std::nullopt};
-  if (!config_path.empty())
-    apply(d, read_config(config_path));
+  if (!config_path.empty()) apply(d, read_config(config_path));
   apply(d, read_sets(sets));
   if (d.kstar) {
     check(lookup("contact", "kstar"), *d.kstar, d.p);
@@ -360,8 +335,7 @@ Params load_params(const std::string& preset_name, const std::string& config_pat
 
 void validate(const Params& p) {
   for (const Key& key : kKeys)
-    if (const auto v = key.get(p))
-      check(key, *v, p);
+    if (const auto v = key.get(p)) check(key, *v, p);
 }
 
 std::string to_toml(const Params& p) {
@@ -369,15 +343,13 @@ std::string to_toml(const Params& p) {
   std::string_view section;
   for (const Key& key : kKeys) {
     const auto v = key.get(p);
-    if (!v)
-      continue;
+    if (!v) continue;
     if (key.section != section) {
       section = key.section;
       out += "\n[" + std::string(section) + "]\n";
     }
     out += std::string(key.name) + " = " + (key.rule == Rule::ModeCount ? number_text(*v) : toml_float(*v));
-    if (!key.unit.empty())
-      out += " # " + std::string(key.unit);
+    if (!key.unit.empty()) out += " # " + std::string(key.unit);
     out += "\n";
   }
   return out;

@@ -17,8 +17,7 @@ struct ParamError : std::runtime_error {
 
 /// Builds a parameter set from a preset (empty: paper2007), then a TOML config file (empty: none), then
 /// "section.key=value" overrides in order; resolves contact.kstar against the final structure and validates.
-Params load_params(const std::string& preset, const std::string& config_path,
-                   const std::vector<std::string>& sets);
+Params load_params(const std::string& preset, const std::string& config_path, const std::vector<std::string>& sets);
 
 /// Throws ParamError for the first value outside its allowed range.
 void validate(const Params& p);

@@ -9,7 +9,7 @@ namespace vs {
 /// One Euler-Bernoulli beam segment of rectangular cross-section.
 struct Beam {
   double E = 0, rho = 0, b = 0, h = 0, L = 0;
-  double area() const { return b * h; }                ///< A = b h
+  double area() const { return b * h; }                 ///< A = b h
   double inertia() const { return b * h * h * h / 12; } ///< I = b h^3 / 12
   double EI() const { return E * inertia(); }           ///< flexural rigidity
   double rhoA() const { return rho * area(); }          ///< mass per unit length

@@ -48,6 +48,8 @@ QuadratureRule composite_gauss_legendre(double ell, int panels) {
   return r;
 }
 
-int panels_for(double beta, double ell) { return 1 + static_cast<int>(std::ceil(beta * ell / 2)); }
+int panels_for(double beta, double ell) {
+  return 1 + static_cast<int>(std::ceil(beta * ell / 2));
+}
 
 } // namespace vs

@@ -54,7 +54,8 @@ int detect_period(const ModalModel& model, const LaneResults& r, int l, int stro
     bool repeats = true;
     for (int j = 0; j < checks && repeats; ++j) {
       const int now = strobe - 1 - j, before = now - p;
-      repeats = st[now] == st[before] && state_norm(model, st[now], z + now * n2, z + before * n2) <= a.period_tol * scale;
+      repeats =
+          st[now] == st[before] && state_norm(model, st[now], z + now * n2, z + before * n2) <= a.period_tol * scale;
     }
     if (repeats) return p;
   }
@@ -117,10 +118,10 @@ std::vector<LaneAnalysis> analyze_lanes(const ModalModel& model, const std::vect
       la.impacts_per_cycle =
           2 * la.period <= spec.kernel.record ? impacts_per_cycle(run.lanes, l, la.period, Tstar, periods) : -1;
       const int q = la.impacts_per_cycle;
-      la.label_code = q == 0                          ? kLabelNoContact
-                      : q == 1                        ? kLabelHarmonic
+      la.label_code = q == 0                                   ? kLabelNoContact
+                      : q == 1                                 ? kLabelHarmonic
                       : (la.period >= 3 && q == la.period - 1) ? kLabelFractional
-                                                      : kLabelPeriodic;
+                                                               : kLabelPeriodic;
       by_period[la.period].push_back(l);
     } else if (la.lyapunov > a.chaos_sigma * la.lyapunov_err && la.lyapunov > a.chaos_floor) {
       la.label_code = kLabelChaotic;
@@ -183,7 +184,8 @@ std::vector<Band> band_summary(const std::vector<double>& omega_star, const std:
       bands.back().omega_hi = omega_star[l];
       ++bands.back().lanes;
     } else {
-      bands.push_back({omega_star[l], omega_star[l], a[l].label_code, a[l].period, a[l].impacts_per_cycle, 1, a[l].label});
+      bands.push_back(
+          {omega_star[l], omega_star[l], a[l].label_code, a[l].period, a[l].impacts_per_cycle, 1, a[l].label});
     }
   }
   return bands;

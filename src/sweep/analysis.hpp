@@ -13,10 +13,10 @@ namespace vs {
 
 /// Knobs of the classification (docs/analysis.md says how each indicator is computed).
 struct AnalysisConfig {
-  int pmax = 64;             ///< longest period searched
-  double period_tol = 1e-6;  ///< relative repeat tolerance of the stroboscopic state
-  double chaos_sigma = 5;    ///< chaotic: lyapunov_max > chaos_sigma * its error and > chaos_floor
-  double chaos_floor = 1e-4; ///< per unit t*
+  int pmax = 64;                 ///< longest period searched
+  double period_tol = 1e-6;      ///< relative repeat tolerance of the stroboscopic state
+  double chaos_sigma = 5;        ///< chaotic: lyapunov_max > chaos_sigma * its error and > chaos_floor
+  double chaos_floor = 1e-4;     ///< per unit t*
   double bifurcation_tol = 0.05; ///< flip / fold flag: largest multiplier within this of -1 / +1
   double graze_tol = 1e-3;       ///< grazing flag: approach / gap scale below this
 };
@@ -40,11 +40,11 @@ enum BifurcationFlag : int32_t { kNoBifurcation = 0, kFlip = 1, kFold = 2 };
 struct LaneAnalysis {
   int32_t period = 0, impacts_per_cycle = 0, label_code = kLabelUnresolved, bifurcation = kNoBifurcation;
   std::string label;
-  double lyapunov = 0, lyapunov_err = 0; ///< exact from Floquet on periodic lanes, else the Benettin estimate
-  double lyapunov_benettin = 0;          ///< finite-time Benettin estimate over the record (every lane)
+  double lyapunov = 0, lyapunov_err = 0;   ///< exact from Floquet on periodic lanes, else the Benettin estimate
+  double lyapunov_benettin = 0;            ///< finite-time Benettin estimate over the record (every lane)
   double floquet_max = 0, floquet_arg = 0; ///< modulus and argument (rad) of the largest multiplier; 0 if period 0
-  double graze_approach = 0; ///< LaneResults::approach / gap_scale (inf: never near)
-  bool grazing = false;      ///< graze_approach < AnalysisConfig::graze_tol
+  double graze_approach = 0;               ///< LaneResults::approach / gap_scale (inf: never near)
+  bool grazing = false;                    ///< graze_approach < AnalysisConfig::graze_tol
 };
 
 /// A run of consecutive lanes with the same class.

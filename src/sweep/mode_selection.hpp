@@ -20,12 +20,12 @@ struct ModeSelectionConfig {
 
 /// The choice and its evidence.
 struct ModeSelection {
-  int chosen = 0;                  ///< modes per state for the sweep; 0 if `stop` interrupted the pilot
-  int reference = 0;               ///< the largest candidate
+  int chosen = 0;    ///< modes per state for the sweep; 0 if `stop` interrupted the pilot
+  int reference = 0; ///< the largest candidate
   double tol = 0;
-  bool converged = false;          ///< the reference's next smaller candidate already meets tol
-  std::vector<int> candidates;     ///< ascending, ending with the reference
-  std::vector<double> error; ///< spectrum error of each candidate against the reference (0 for itself; NaN: not run)
+  bool converged = false;      ///< the reference's next smaller candidate already meets tol
+  std::vector<int> candidates; ///< ascending, ending with the reference
+  std::vector<double> error;   ///< spectrum error of each candidate against the reference (0 for itself; NaN: not run)
   std::vector<double> worst_omega; ///< pilot frequency of each candidate's largest error (0 for the reference)
   std::vector<double> top_omega0, top_omega1; ///< highest natural frequency kept per state, in omega*
   std::vector<double> pilot_omega;            ///< the pilot frequencies

@@ -13,7 +13,9 @@ uint64_t splitmix64(uint64_t& s) {
   return z ^ (z >> 31);
 }
 
-double uniform(uint64_t& s) { return static_cast<double>(splitmix64(s) >> 11) * 0x1.0p-53 * 2 - 1; }
+double uniform(uint64_t& s) {
+  return static_cast<double>(splitmix64(s) >> 11) * 0x1.0p-53 * 2 - 1;
+}
 
 // Distance between two stroboscopic states in the energy-like norm of state s.
 double distance(const ModalModel& m, int s, const double* a, const double* b) {

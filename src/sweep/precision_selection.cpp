@@ -68,10 +68,10 @@ double lane_impulse_error(const LaneResults& a, size_t la, const LaneResults& b,
   return scale > 0 ? diff / scale : inf;
 }
 
-SweepResult run_sweep_auto_precision(const ModalModel& model, const std::vector<LaneSpec>& lanes,
-                                     const SweepSpec& spec, const PrecisionSelectionConfig& cfg,
-                                     const std::atomic<bool>& stop, const ProgressFn& progress,
-                                     const std::vector<LaneStart>* starts, PrecisionSelection& sel) {
+SweepResult run_sweep_auto_precision(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
+                                     const PrecisionSelectionConfig& cfg, const std::atomic<bool>& stop,
+                                     const ProgressFn& progress, const std::vector<LaneStart>* starts,
+                                     PrecisionSelection& sel) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const auto n = static_cast<int64_t>(lanes.size());

@@ -18,9 +18,9 @@ struct PrecisionSelectionConfig {
   double accuracy = 1e-4; ///< relative impulse accuracy asked for (lane_impulse_error against double)
   double margin = 0.1;    ///< a block's sample must meet margin * accuracy, as must its neighbours' samples
   /// After the float pass, a float lane whose recorded impulses do not repeat to 10 x accuracy with a cycle of
-  /// at most 32 impacts sends its block to double. When the kernel also runs the analysis ingredients (tangents and strobe ring): float lanes whose Benettin
-  /// exponent is chaotic, that repeat with no period <= pmax, or whose period changes when the repeat tolerance
-  /// is loosened 100 times send their block to double.
+  /// at most 32 impacts sends its block to double. When the kernel also runs the analysis ingredients (tangents and
+  /// strobe ring): float lanes whose Benettin exponent is chaotic, that repeat with no period <= pmax, or whose period
+  /// changes when the repeat tolerance is loosened 100 times send their block to double.
   AnalysisConfig analysis;
 };
 
@@ -43,9 +43,9 @@ double lane_impulse_error(const LaneResults& a, size_t la, const LaneResults& b,
 /// both as a probe; a block is float when its sample's error and those of the neighbouring blocks' samples are
 /// all <= margin * accuracy (and the repeat and analysis rules find no unsafe lane in it). Double blocks give the
 /// all-double results. Lanes not run after an interruption keep run_sweep's prefix rule.
-SweepResult run_sweep_auto_precision(const ModalModel& model, const std::vector<LaneSpec>& lanes,
-                                     const SweepSpec& spec, const PrecisionSelectionConfig& cfg,
-                                     const std::atomic<bool>& stop, const ProgressFn& progress,
-                                     const std::vector<LaneStart>* starts, PrecisionSelection& sel);
+SweepResult run_sweep_auto_precision(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
+                                     const PrecisionSelectionConfig& cfg, const std::atomic<bool>& stop,
+                                     const ProgressFn& progress, const std::vector<LaneStart>* starts,
+                                     PrecisionSelection& sel);
 
 } // namespace vs

@@ -118,8 +118,7 @@ std::vector<LaneSpec> lanes_for(const Params& p, double omega1, const std::vecto
 }
 
 SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
-                      const std::atomic<bool>& stop, const ProgressFn& progress,
-                      const std::vector<LaneStart>* starts) {
+                      const std::atomic<bool>& stop, const ProgressFn& progress, const std::vector<LaneStart>* starts) {
   if (spec.threads > 0) omp_set_num_threads(spec.threads);
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };

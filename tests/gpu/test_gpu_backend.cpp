@@ -32,16 +32,16 @@ namespace vs::test {
 namespace {
 
 // Skips without a device, or fails when the caller requires one.
-#define REQUIRE_DEVICE()                                                                                             \
-  do {                                                                                                             \
-    const std::string why = cuda_unavailable();                                                                    \
-    if (!why.empty()) {                                                                                            \
-      if (std::getenv("VIBROSWEEP_REQUIRE_GPU")) FAIL() << "VIBROSWEEP_REQUIRE_GPU is set but: " << why;           \
-      GTEST_SKIP() << why;                                                                                         \
-    }                                                                                                              \
+#define REQUIRE_DEVICE()                                                                                               \
+  do {                                                                                                                 \
+    const std::string why = cuda_unavailable();                                                                        \
+    if (!why.empty()) {                                                                                                \
+      if (std::getenv("VIBROSWEEP_REQUIRE_GPU")) FAIL() << "VIBROSWEEP_REQUIRE_GPU is set but: " << why;               \
+      GTEST_SKIP() << why;                                                                                             \
+    }                                                                                                                  \
   } while (0)
 
-constexpr double kImpulseRel = 1e-12; ///< GPU against CPU scalar
+constexpr double kImpulseRel = 1e-12;   ///< GPU against CPU scalar
 constexpr double kSensitiveRel = 2e-13; ///< FMA against scalar beyond this: a rounding-sensitive lane
 
 KernelConfig config() {
@@ -174,8 +174,8 @@ TEST(GpuBackend, CliWritesTheCpuLayoutAndRecordsTheDevice) {
   REQUIRE_DEVICE();
   ScratchDir dir;
   const std::string gpu = dir.file("gpu.h5"), cpu = dir.file("cpu.h5");
-  const std::vector<std::string> common = {"sweep", "--preset", "paper2007", "--omega", "1.2:1.5:31", "--transient",
-                                           "40", "--record", "10", "--quiet"};
+  const std::vector<std::string> common = {"sweep",       "--preset", "paper2007", "--omega", "1.2:1.5:31",
+                                           "--transient", "40",       "--record",  "10",      "--quiet"};
   std::vector<std::string> a = common, b = common;
   a.insert(a.end(), {"--backend", "cuda", "--out", gpu});
   b.insert(b.end(), {"--target", "scalar", "--out", cpu});

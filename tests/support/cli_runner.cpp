@@ -38,10 +38,8 @@ public:
   void write_all(const std::string& text) const {
     for (size_t done = 0; done < text.size();) {
       const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-      if (n < 0 && errno == EINTR)
-        continue;
-      if (n <= 0)
-        throw std::runtime_error("run_program: cannot write a temp file");
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw std::runtime_error("run_program: cannot write a temp file");
       done += static_cast<size_t>(n);
     }
     lseek(fd_, 0, SEEK_SET);
@@ -53,10 +51,8 @@ public:
     char buf[65536];
     for (;;) {
       const ssize_t n = ::read(fd_, buf, sizeof buf);
-      if (n < 0 && errno == EINTR)
-        continue;
-      if (n <= 0)
-        break;
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
       text.append(buf, static_cast<size_t>(n));
     }
     return text;
@@ -72,31 +68,26 @@ std::vector<std::string> environment(const std::vector<std::pair<std::string, st
   for (char** e = environ; e && *e; ++e) {
     const std::string entry = *e;
     const std::string name = entry.substr(0, entry.find('='));
-    const bool replaced = std::any_of(overrides.begin(), overrides.end(),
-                                      [&](const auto& kv) { return kv.first == name; });
-    if (!replaced)
-      env.push_back(entry);
+    const bool replaced =
+        std::any_of(overrides.begin(), overrides.end(), [&](const auto& kv) { return kv.first == name; });
+    if (!replaced) env.push_back(entry);
   }
-  for (const auto& [name, value] : overrides)
-    env.push_back(name + "=" + value);
+  for (const auto& [name, value] : overrides) env.push_back(name + "=" + value);
   return env;
 }
 
 std::vector<char*> pointers(std::vector<std::string>& strings) {
   std::vector<char*> p;
-  for (std::string& s : strings)
-    p.push_back(s.data());
+  for (std::string& s : strings) p.push_back(s.data());
   p.push_back(nullptr);
   return p;
 }
 
 // Shell-like quoting of one argument, for the printed command line only.
 std::string quoted(const std::string& arg) {
-  if (!arg.empty() && arg.find_first_of(" \t\n'\"\\$`*?[]{}();&|<>!#~") == std::string::npos)
-    return arg;
+  if (!arg.empty() && arg.find_first_of(" \t\n'\"\\$`*?[]{}();&|<>!#~") == std::string::npos) return arg;
   std::string q = "'";
-  for (char c : arg)
-    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 
@@ -120,8 +111,7 @@ RunResult run_program(const std::vector<std::string>& args, const RunOptions& op
 
   RunResult r;
   for (const std::string& a : argv_s) {
-    if (!r.command.empty())
-      r.command += ' ';
+    if (!r.command.empty()) r.command += ' ';
     r.command += quoted(a);
   }
 
@@ -156,8 +146,7 @@ RunResult run_program(const std::vector<std::string>& args, const RunOptions& op
   close(report[1]);
   int child_errno = 0;
   ssize_t got;
-  do
-    got = ::read(report[0], &child_errno, sizeof child_errno);
+  do got = ::read(report[0], &child_errno, sizeof child_errno);
   while (got < 0 && errno == EINTR);
   close(report[0]);
 
@@ -165,8 +154,7 @@ RunResult run_program(const std::vector<std::string>& args, const RunOptions& op
   auto delay = std::chrono::microseconds(200);
   for (;;) {
     const pid_t w = waitpid(pid, &status, WNOHANG);
-    if (w == pid)
-      break;
+    if (w == pid) break;
     if (w < 0 && errno != EINTR)
       throw std::runtime_error("run_program: waitpid failed: " + std::string(std::strerror(errno)));
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -180,8 +168,7 @@ RunResult run_program(const std::vector<std::string>& args, const RunOptions& op
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (got == static_cast<ssize_t>(sizeof child_errno))
     throw std::runtime_error("run_program: cannot start '" + exe + "'" +
-                             (cwd ? " in '" + options.cwd + "'" : std::string()) + ": " +
-                             std::strerror(child_errno));
+                             (cwd ? " in '" + options.cwd + "'" : std::string()) + ": " + std::strerror(child_errno));
   if (WIFEXITED(status)) {
     r.exit_code = WEXITSTATUS(status);
   } else if (WIFSIGNALED(status)) {
@@ -195,8 +182,7 @@ RunResult run_program(const std::vector<std::string>& args, const RunOptions& op
 
 RunResult run_cli(const std::vector<std::string>& args, const RunOptions& options) {
   RunOptions o = options;
-  if (o.executable.empty())
-    o.executable = cli_path();
+  if (o.executable.empty()) o.executable = cli_path();
   return run_program(args, o);
 }
 
@@ -227,8 +213,7 @@ std::string ScratchDir::file(const std::string& name) const {
 
 std::vector<std::string> ScratchDir::entries() const {
   std::vector<std::string> names;
-  for (const auto& e : fs::recursive_directory_iterator(dir_))
-    names.push_back(fs::relative(e.path(), dir_).string());
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) names.push_back(fs::relative(e.path(), dir_).string());
   std::sort(names.begin(), names.end());
   return names;
 }

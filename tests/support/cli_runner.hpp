@@ -15,21 +15,21 @@ std::string cli_path();
 
 /// How to run the child.
 struct RunOptions {
-  std::string executable;  ///< program to run; empty: cli_path()
-  std::string cwd;         ///< working directory of the child; empty: the test's own
-  std::string stdin_text;  ///< fed to the child's stdin (an empty string: stdin is empty)
+  std::string executable;                               ///< program to run; empty: cli_path()
+  std::string cwd;                                      ///< working directory of the child; empty: the test's own
+  std::string stdin_text;                               ///< fed to the child's stdin (an empty string: stdin is empty)
   std::vector<std::pair<std::string, std::string>> env; ///< variables set (or replaced) in the inherited environment
-  double timeout_s = 300;  ///< the child is killed (SIGKILL) after this long; <= 0: no limit
+  double timeout_s = 300; ///< the child is killed (SIGKILL) after this long; <= 0: no limit
 };
 
 /// What one run did.
 struct RunResult {
-  std::string command;     ///< the command line, for messages
-  int exit_code = -1;      ///< the exit status; 128 + signal number if a signal ended the child
-  bool signaled = false;   ///< a signal ended the child (a timeout kill included)
-  bool timed_out = false;  ///< killed after RunOptions::timeout_s
-  double wall_s = 0;       ///< wall-clock seconds from start to reaping
-  std::string out, err;    ///< everything the child wrote to stdout and to stderr
+  std::string command;    ///< the command line, for messages
+  int exit_code = -1;     ///< the exit status; 128 + signal number if a signal ended the child
+  bool signaled = false;  ///< a signal ended the child (a timeout kill included)
+  bool timed_out = false; ///< killed after RunOptions::timeout_s
+  double wall_s = 0;      ///< wall-clock seconds from start to reaping
+  std::string out, err;   ///< everything the child wrote to stdout and to stderr
 
   /// True if the child exited normally with status 0.
   bool ok() const { return !signaled && exit_code == 0; }

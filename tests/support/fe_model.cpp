@@ -48,8 +48,7 @@ Eigen::SparseMatrix<double> transformation(const Params& p, const Layout& f, int
   const double h = p.body.Lm / 2, d = p.contact_offset();
   Triplets t;
   for (int beam = 1; beam <= 2; ++beam)
-    for (int i = 0; i < interior; ++i)
-      t.emplace_back(f.beam_offset(beam) + 2 + i, (beam - 1) * interior + i, 1.0);
+    for (int i = 0; i < interior; ++i) t.emplace_back(f.beam_offset(beam) + 2 + i, (beam - 1) * interior + i, 1.0);
   // Body DOFs from the independent ones: (y, theta), or theta alone with y = -d theta when pinned.
   const bool pinned = state == kFePinned;
   const int th = pinned ? body : body + 1;
@@ -116,8 +115,7 @@ double bending_energy(const Beam& beam, const Eigen::VectorXd& u, int offset, in
 // assembled K loses ~eps cond(K) (1e-8 at 200 elements) on the lowest eigenvalues, the energy does not.
 double rayleigh(const Params& p, const Layout& f, int state, const Eigen::SparseMatrix<double>& M,
                 const Eigen::VectorXd& u) {
-  double energy =
-      bending_energy(p.beam1, u, f.beam_offset(1), f.n) + bending_energy(p.beam2, u, f.beam_offset(2), f.n);
+  double energy = bending_energy(p.beam1, u, f.beam_offset(1), f.n) + bending_energy(p.beam2, u, f.beam_offset(2), f.n);
   if (state == 1) {
     const double yc = u(f.y()) + p.contact_offset() * u(f.theta());
     energy += p.contact.k * yc * yc;
@@ -136,10 +134,8 @@ double FeModes::displacement(int mode, double x) const {
   const Layout f{n_el};
   const auto u = full.col(mode);
   const double L1 = params.beam1.L, Lm = params.body.Lm;
-  if (x <= L1)
-    return hermite(u, f.beam_offset(1), n_el, 0, L1, x);
-  if (x < L1 + Lm)
-    return u(f.y()) + (x - L1 - Lm / 2) * u(f.theta());
+  if (x <= L1) return hermite(u, f.beam_offset(1), n_el, 0, L1, x);
+  if (x < L1 + Lm) return u(f.y()) + (x - L1 - Lm / 2) * u(f.theta());
   return hermite(u, f.beam_offset(2), n_el, L1 + Lm, params.beam2.L, x);
 }
 
@@ -154,8 +150,7 @@ double FeModes::Theta(int mode) const {
 double FeModes::gamma(int mode) const {
   const Layout f{n_el};
   Eigen::VectorXd r = Eigen::VectorXd::Zero(f.size());
-  for (int i = 0; i < f.y(); i += 2)
-    r(i) = 1;
+  for (int i = 0; i < f.y(); i += 2) r(i) = 1;
   r(f.y()) = 1;
   return r.dot(M_full * full.col(mode));
 }
@@ -180,12 +175,10 @@ FeModes solve_fe(const Params& p, int state, int n_el, int count) {
   const Eigen::SparseMatrix<double> T = transformation(p, f, state);
   const Eigen::MatrixXd Kr = Eigen::MatrixXd(T.transpose() * K * T);
   const Eigen::MatrixXd Mr = Eigen::MatrixXd(T.transpose() * M * T);
-  if (count > Kr.rows())
-    throw std::invalid_argument("solve_fe: more modes requested than DOFs");
+  if (count > Kr.rows()) throw std::invalid_argument("solve_fe: more modes requested than DOFs");
   // Inverse form M v = mu K v: the lowest frequencies are the largest mu, accurate relative to mu_max.
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Mr, Kr);
-  if (eig.info() != Eigen::Success)
-    throw std::runtime_error("solve_fe: eigen solver failed");
+  if (eig.info() != Eigen::Success) throw std::runtime_error("solve_fe: eigen solver failed");
   FeModes out;
   out.params = p;
   out.n_el = n_el;
@@ -198,13 +191,11 @@ FeModes solve_fe(const Params& p, int state, int n_el, int count) {
   }
   out.full = T * out.dofs;
   out.M_full = M;
-  for (int i = 0; i < count; ++i)
-    out.omega(i) = std::sqrt(rayleigh(p, f, state, M, out.full.col(i)));
+  for (int i = 0; i < count; ++i) out.omega(i) = std::sqrt(rayleigh(p, f, state, M, out.full.col(i)));
   // Sign convention of the exact modes: the larger of |Y|, |Theta Lm / 2| is positive.
   for (int i = 0; i < count; ++i) {
     const double y = out.Y(i), t = out.Theta(i) * p.body.Lm / 2;
-    if ((std::abs(y) >= std::abs(t) ? y : t) < 0)
-      out.flip(i);
+    if ((std::abs(y) >= std::abs(t) ? y : t) < 0) out.flip(i);
   }
   return out;
 }
@@ -240,8 +231,7 @@ FeReference fe_reference(const Params& p, int state, int n_el, int count) {
     r.x(i) = L1 * i / n_el;
     r.x(n_el + 1 + i) = L1 + Lm + L2 * i / n_el;
   }
-  for (int i = 0; i < body_points; ++i)
-    r.x(2 * (n_el + 1) + i) = L1 + Lm * (i + 0.5) / body_points;
+  for (int i = 0; i < body_points; ++i) r.x(2 * (n_el + 1) + i) = L1 + Lm * (i + 0.5) / body_points;
   r.omega.resize(count);
   r.shape.resize(r.x.size(), count);
   r.Y.resize(count);

@@ -14,17 +14,17 @@ inline constexpr int kFePinned = 2;
 /// The lowest modes of one state of the FE model, mass-normalized, signed like the exact modes.
 struct FeModes {
   Params params;
-  int n_el = 0;          ///< elements per beam
-  Eigen::VectorXd omega; ///< natural frequencies (rad/s), ascending
-  Eigen::MatrixXd dofs;  ///< one mode per column, on the independent DOFs
-  Eigen::MatrixXd full;  ///< the same modes on all DOFs: beam-1 nodes (w, w'), beam-2 nodes, then y, theta
+  int n_el = 0;                       ///< elements per beam
+  Eigen::VectorXd omega;              ///< natural frequencies (rad/s), ascending
+  Eigen::MatrixXd dofs;               ///< one mode per column, on the independent DOFs
+  Eigen::MatrixXd full;               ///< the same modes on all DOFs: beam-1 nodes (w, w'), beam-2 nodes, then y, theta
   Eigen::SparseMatrix<double> M_full; ///< mass matrix on all DOFs
 
-  double displacement(int mode, double x) const; ///< Hermite-interpolated phi(x) over global x in [0, L]
-  double Y(int mode) const;                      ///< centroid displacement
-  double Theta(int mode) const;                  ///< body rotation
-  double gamma(int mode) const;                  ///< participation factor r^T M phi
-  double psi(int mode) const;                    ///< contact influence Y + d Theta
+  double displacement(int mode, double x) const;               ///< Hermite-interpolated phi(x) over global x in [0, L]
+  double Y(int mode) const;                                    ///< centroid displacement
+  double Theta(int mode) const;                                ///< body rotation
+  double gamma(int mode) const;                                ///< participation factor r^T M phi
+  double psi(int mode) const;                                  ///< contact influence Y + d Theta
   double product(int mode, const FeModes& other, int j) const; ///< <M phi_mode, other.phi_j>
   void flip(int mode);                                         ///< reverses the sign of one mode
 };
@@ -37,10 +37,10 @@ double fe_static_centroid_stiffness(const Params& p, int n_el);
 
 /// FE results of one state extrapolated to zero element size from n_el and 2 n_el elements (Richardson, h^4).
 struct FeReference {
-  FeModes coarse, fine;  ///< the two meshes, fine signs aligned to coarse
-  Eigen::VectorXd x;     ///< sample points: the coarse nodes of both beams and points on the body
-  Eigen::VectorXd omega; ///< extrapolated frequencies (rad/s)
-  Eigen::MatrixXd shape; ///< shape(i, mode): extrapolated displacement at x(i)
+  FeModes coarse, fine;                 ///< the two meshes, fine signs aligned to coarse
+  Eigen::VectorXd x;                    ///< sample points: the coarse nodes of both beams and points on the body
+  Eigen::VectorXd omega;                ///< extrapolated frequencies (rad/s)
+  Eigen::MatrixXd shape;                ///< shape(i, mode): extrapolated displacement at x(i)
   Eigen::VectorXd Y, Theta, gamma, psi; ///< extrapolated body motion, participation, contact influence
 
   void flip(int mode); ///< reverses the sign of one mode in every field

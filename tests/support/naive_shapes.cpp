@@ -13,7 +13,7 @@ namespace vs::test {
 NaiveBeamShape::NaiveBeamShape(const Beam& beam, double omega, double w_end, double slope_end) {
   beta = std::sqrt(std::sqrt(omega * omega * beam.rhoA() / beam.EI()));
   const double x = beta * beam.L;
-  const double C = std::cosh(x) - std::cos(x), S = std::sinh(x) - std::sin(x);     // W's two functions at ell
+  const double C = std::cosh(x) - std::cos(x), S = std::sinh(x) - std::sin(x); // W's two functions at ell
   const double dC = beta * (std::sinh(x) + std::sin(x)), dS = beta * (std::cosh(x) - std::cos(x)); // and W'
   const double det = C * dS - S * dC;
   A = (w_end * dS - S * slope_end) / det;

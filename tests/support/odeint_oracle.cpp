@@ -124,8 +124,8 @@ std::vector<ImpactRecord> odeint_impacts(const ModalModel& model, const LaneSpec
     if (te >= t_end) break;
     stepper.calc_state(te, xm);
     if (s == 1 && tau_in >= t_rec)
-      out.push_back(ImpactRecord{.time_star = tau_in, .impulse_star = impulse_scale * xm[2 * n],
-                                 .duration_star = te - tau_in});
+      out.push_back(
+          ImpactRecord{.time_star = tau_in, .impulse_star = impulse_scale * xm[2 * n], .duration_star = te - tau_in});
     const State next = switch_state(model, r, rhs[1 - s], s, xm);
     s = 1 - s;
     if (s == 1) tau_in = te;
