@@ -262,6 +262,35 @@ template <class T, class Arch> void hermite_lanes(LaneTask<T>* task, const bool*
     if (act[l]) task[l].t = out[l];
 }
 
+// enter_state (without the bound refresh) of every lane with sw[l] into the other state: the current tables
+// selected from the two states' in SIMD rows instead of copied lane by lane at stride W.
+template <class T, class Arch> void enter_other_states(const ModalView<T>& km, const LaneView<T>& b, const bool* sw) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  using M = typename L::M;
+  constexpr int W = L::W;
+  const int n = b.n;
+  int32_t to1[W], to0[W];
+  for (int l = 0; l < W; ++l) {
+    to1[l] = sw[l] && b.state[l] == 0, to0[l] = sw[l] && b.state[l] == 1;
+    if (sw[l]) b.state[l] = 1 - b.state[l];
+  }
+  const M in1 = L::ones(to1), in0 = L::ones(to0);
+  auto pick = [&](const B& cur, const B& s0, const B& s1) {
+    return xsimd::select(in1, s1, xsimd::select(in0, s0, cur));
+  };
+  for (size_t r = 0; r < static_cast<size_t>(4 * n) * W; r += W)
+    L::store(b.phi_cur + r, pick(L::load(b.phi_cur + r), L::load(b.phi[0] + r), L::load(b.phi[1] + r)));
+  for (int i = 0; i < n; ++i) {
+    T* row = b.psi_cur + static_cast<size_t>(i) * W;
+    L::store(row, pick(L::load(row), B(km.psi(0, i)), B(km.psi(1, i))));
+  }
+  L::store(b.gs_cur, pick(L::load(b.gs_cur), L::load(b.gs[0]), L::load(b.gs[1])));
+  L::store(b.gc_cur, pick(L::load(b.gc_cur), L::load(b.gc[0]), L::load(b.gc[1])));
+  L::store(b.g0_cur, pick(L::load(b.g0_cur), L::load(b.g0[0]), L::load(b.g0[1])));
+  L::store(b.sigma_cur, pick(L::load(b.sigma_cur), B(T(-1)), B(T(1))));
+}
+
 // switch_state (without tangents or hook) of the lanes with sw[l] at their roots (state rx, rv at offset z.t, phase
 // z.sp, z.cp): contacts closed and opened, the switched state into the origin (ox, ov, z.os) and the lane's tables
 // (enter_state). Lanes without sw[l] are idle: their buffers are overwritten.
@@ -325,9 +354,9 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
   for (int l = 0; l < W; ++l) {
     if (!sw[l]) continue;
     z.os[l] = z.t[l];
-    enter_state(km, b, l, 1 - b.state[l], z.ox + l, z.ov + l, W, false);
     ++b.switches[l];
   }
+  enter_other_states<T, Arch>(km, b, sw);
   refresh_bound_batch<T, Arch>(km, b, z.ox, z.ov, sw);
   contact_q_lanes<T, Arch>(km, b, z, z.ox, z.ov);
   for (int l = 0; l < W; ++l)
