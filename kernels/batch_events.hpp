@@ -17,22 +17,23 @@ namespace vs::kernel {
 
 /// Scratch of the batch event handler for n modes and W lanes, carved from LaneView::event_scratch.
 template <class T> struct BatchEventBuffers {
-  T *ox, *ov;                           ///< [mode][lane] each lane's origin: the step start or its last switch
-  T *ex, *ev;                           ///< [mode][lane] each lane's step-end state
-  T *ax, *av;                           ///< [mode][lane] the state at the last evaluation
-  T *rx, *rv;                           ///< [mode][lane] the state at each lane's root
-  T *decay, *angle, *e, *sn, *cs;       ///< [mode + 1][lane] exp and sincos arguments and results (slot n: the phase)
-  T *pe, *psn, *pcs;                    ///< the results of the active lanes packed: [active lane][mode + 1]
-  T *os, *t, *f, *d, *dd, *sp, *cp, *q; ///< [lane] origin offset, evaluation offset, samples, phase, contact q
+  T *ox, *ov;                     ///< [mode][lane] each lane's origin: the step start or its last switch
+  T *ex, *ev;                     ///< [mode][lane] each lane's step-end state
+  T *ax, *av;                     ///< [mode][lane] the state at the last evaluation
+  T *rx, *rv;                     ///< [mode][lane] the state at each lane's root
+  T *decay, *angle, *e, *sn, *cs; ///< [mode + 1][lane] exp and sincos arguments and results (slot n: the phase)
+  T *pe, *psn, *pcs;              ///< the results of the active lanes packed: [active lane][mode + 1]
+  T *os, *t, *f, *d, *dd, *q;     ///< [lane] origin offset, evaluation offset, samples, contact q
+  T *sp, *cp, *esp, *ecp;         ///< [lane] excitation phase at the origin and at the last evaluation
 
   /// Number of T the buffers take.
-  static size_t size(int n, int W) { return (8 * static_cast<size_t>(n) + 8 * static_cast<size_t>(n + 1) + 8) * W; }
+  static size_t size(int n, int W) { return (8 * static_cast<size_t>(n) + 8 * static_cast<size_t>(n + 1) + 10) * W; }
 
   BatchEventBuffers(T* p, int n, int W) {
     const size_t nw = static_cast<size_t>(n) * W, n1w = nw + W;
     for (T** a : {&ox, &ov, &ex, &ev, &ax, &av, &rx, &rv}) *a = p, p += nw;
     for (T** a : {&decay, &angle, &e, &sn, &cs, &pe, &psn, &pcs}) *a = p, p += n1w;
-    for (T** a : {&os, &t, &f, &d, &dd, &sp, &cp, &q}) *a = p, p += W;
+    for (T** a : {&os, &t, &f, &d, &dd, &q, &sp, &cp, &esp, &ecp}) *a = p, p += W;
   }
 };
 
@@ -70,9 +71,10 @@ template <class T, class Arch> struct LaneMath {
 };
 
 // Lane l's state in buffers [mode][lane] (offset s) as the per-lane code's LaneState.
-template <class T> VS_HD void gather_lane(const T* x, const T* v, T s, int l, int n, int W, LaneState<T>& out) {
+template <class T>
+VS_HD void gather_lane(const T* x, const T* v, T s, T sp, T cp, int l, int n, int W, LaneState<T>& out) {
   for (int i = 0; i < n; ++i) out.x[i] = x[i * W + l], out.v[i] = v[i * W + l];
-  out.s = s;
+  out.s = s, out.sp = sp, out.cp = cp;
 }
 
 // EventLane::finish of every lane: f, f', f'' from the modal sums and the phase (sp, cp) into z.f, z.d, z.dd.
@@ -92,9 +94,10 @@ void finish_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, typename 
   L::store(z.dd, sigma * gdd);
 }
 
-// EventLane::at_origin of every lane for the state (x, v) at phase (z.sp, z.cp): samples into z.f, z.d, z.dd.
+// EventLane::at_origin of every lane for the state (x, v) at phase (sp, cp): samples into z.f, z.d, z.dd.
 template <class T, class Arch>
-void at_origin_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* x, const T* v) {
+void at_origin_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* x, const T* v,
+                     typename LaneMath<T, Arch>::B sp, typename LaneMath<T, Arch>::B cp) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   constexpr int W = L::W;
@@ -107,7 +110,7 @@ void at_origin_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const 
     gd += psi * vi;
     gdd -= psi * (L::pick(in1, b.two_zw, at) * vi + L::pick(in1, b.w2, at) * xi);
   }
-  finish_lanes<T, Arch>(b, z, g, gd, gdd, L::load(z.sp), L::load(z.cp));
+  finish_lanes<T, Arch>(b, z, g, gd, gdd, sp, cp);
 }
 
 // exp and sincos of n entries as EventLane::evaluate takes them: the target's, or the SSE2 reference.
@@ -176,8 +179,11 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const b
     L::store(z.ax + at, x);
     L::store(z.av + at, v);
   }
-  const B cn = L::load(z.cs + ph), snn = L::load(z.sn + ph);
-  finish_lanes<T, Arch>(b, z, g, gd, gdd, B(sk) * cn + B(ck) * snn, B(ck) * cn - B(sk) * snn);
+  const B cn = L::load(z.cs + ph), snn = L::load(z.sn + ph), sp = B(sk) * cn + B(ck) * snn;
+  const B cp = B(ck) * cn - B(sk) * snn;
+  L::store(z.esp, sp);
+  L::store(z.ecp, cp);
+  finish_lanes<T, Arch>(b, z, g, gd, gdd, sp, cp);
 }
 
 // contact_q of every lane's state (x, v) into z.q.
@@ -376,6 +382,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
                        int k, bool flip, const KernelConfig& cfg) {
   using namespace detail;
   using L = LaneMath<T, Arch>;
+  using B = typename L::B;
   constexpr int W = L::W;
   const int n = km.n;
   const BatchEventBuffers<T> z(b.event_scratch, n, W);
@@ -396,10 +403,9 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     if (flagged[l] && lane_step_admissible(b, l)) task[l].phase = LanePhase::Search;
   }
   auto samples = [&](int l, T s) { return Sample<T>{s, z.f[l], z.d[l], z.dd[l]}; };
-  at_origin_lanes<T, Arch>(b, z, z.ox, z.ov);
+  at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, B(sk), B(ck));
   for (int l = 0; l < W; ++l) task[l].f0 = samples(l, 0);
-  for (int l = 0; l < W; ++l) z.sp[l] = sk1, z.cp[l] = ck1;
-  at_origin_lanes<T, Arch>(b, z, z.ex, z.ev);
+  at_origin_lanes<T, Arch>(b, z, z.ex, z.ev, B(sk1), B(ck1));
   for (int l = 0; l < W; ++l) task[l].f1 = samples(l, b.h[l]);
   LaneState<T> o, end;
   for (;;) {
@@ -421,8 +427,8 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
         const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
         // complete_lane_step reads the states only after a switch or at a turning point toward one.
         if (c == Interval::Split || q.moved || (m >= cfg.transient && q.f0.d > 0 && q.f1.d < 0)) {
-          gather_lane(z.ox, z.ov, z.os[l], l, n, W, o);
-          gather_lane(z.ex, z.ev, b.h[l], l, n, W, end);
+          gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+          gather_lane(z.ex, z.ev, b.h[l], sk1, ck1, l, n, W, end);
         }
         if (c == Interval::Clear)
           complete_lane_step(lv, o, end, q.f0, q.f1, q.moved, m, flip, cfg);
@@ -458,8 +464,8 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
         }
         if (r == Halley::Done) steps[l] = 0; // the root is the sampled point
         found[l] = true;
-        const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-        lv.phase(q.t, z.sp[l], z.cp[l]); // q.t: the root
+        z.sp[l] = z.esp[l], z.cp[l] = z.ecp[l]; // the phase at the root: the sampled one, advanced as locate_root does
+        if (r == Halley::DoneTaylor) advance_phase(z.sp[l], z.cp[l], b.omega[l] * steps[l]);
         q.phase = LanePhase::Switch;
         root[l] = true;
       }
@@ -467,7 +473,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     }
     for (int l = 0; l < W; ++l) z.t[l] = root[l] ? task[l].t : z.os[l];
     switch_lanes<T, Arch>(km, b, z, root, m, k, cfg, ph);
-    at_origin_lanes<T, Arch>(b, z, z.ox, z.ov); // f at the switch (phase z.sp, z.cp of each root)
+    at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, L::load(z.sp), L::load(z.cp)); // f at the switch
     for (int l = 0; l < W; ++l) {
       z.t[l] = z.os[l];
       if (!root[l]) continue;

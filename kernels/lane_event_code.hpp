@@ -21,13 +21,21 @@ inline constexpr int kMaxEventsPerStep = 64;
 inline constexpr int kStackDepth = 64;
 inline constexpr int kMaxBisections = 4096; ///< exact evaluations one step's crossing search may spend
 
-/// A lane's homogeneous state at offset s from the step start, and the propagator (p11, p12, p21, p22 per mode)
-/// that carried it there from the origin it was evaluated from.
+/// A lane's homogeneous state at offset s from the step start, the excitation phase there, and the propagator
+/// (p11, p12, p21, p22 per mode) that carried it there from the origin it was evaluated from.
 template <class T> struct LaneState {
   T x[kMaxModes], v[kMaxModes];
   T phi[4][kMaxModes];
   T s = 0;
+  T sp = 0, cp = 1; ///< sin and cos of the excitation phase at s
 };
+
+/// (sp, cp) turned on by the small angle a (|a| < 1e-4: sin and cos from their Taylor series to rounding level).
+template <class T> VS_HD void advance_phase(T& sp, T& cp, T a) {
+  const T sa = a - a * a * a / 6, ca = 1 - a * a / 2, s0 = sp;
+  sp = s0 * ca + cp * sa;
+  cp = cp * ca - s0 * sa;
+}
 
 /// f = sigma g and its derivatives at one offset.
 template <class T> struct Sample {
@@ -45,18 +53,6 @@ template <class T> struct EventLane {
   VS_HD int st() const { return b.state[l]; }
   VS_HD T sigma() const { return b.sigma_cur[l]; }
 
-  // sin and cos of the excitation phase at offset s.
-  VS_HD void phase(T s, T& sp, T& cp) const {
-    if (s == 0 || s == b.h[l]) { // the step's ends: the phase table
-      sp = s == 0 ? sk : sk1;
-      cp = s == 0 ? ck : ck1;
-      return;
-    }
-    const T a = b.omega[l] * s, ca = std::cos(a), sa = std::sin(a);
-    sp = sk * ca + ck * sa;
-    cp = ck * ca - sk * sa;
-  }
-
   // f and f' at the origin's own time (no propagation).
   VS_HD Sample<T> at_origin(const LaneState<T>& o) const {
     const int j = st();
@@ -68,9 +64,7 @@ template <class T> struct EventLane {
       gd += psi * o.v[i];
       gdd -= psi * (b.two_zw[j][at] * o.v[i] + b.w2[j][at] * o.x[i]);
     }
-    T sp, cp;
-    phase(o.s, sp, cp);
-    return finish(o.s, g, gd, gdd, sp, cp);
+    return finish(o.s, g, gd, gdd, o.sp, o.cp);
   }
 
   // f and f' at offset s, propagating exactly from the origin; the state there goes to `out` if given.
@@ -107,8 +101,9 @@ template <class T> struct EventLane {
         out->phi[0][i] = p11, out->phi[1][i] = p12, out->phi[2][i] = p21, out->phi[3][i] = p22;
       }
     }
-    if (out) out->s = s;
-    return finish(s, g, gd, gdd, sk * cs_[n] + ck * sn_[n], ck * cs_[n] - sk * sn_[n]);
+    const T sp = sk * cs_[n] + ck * sn_[n], cp = ck * cs_[n] - sk * sn_[n];
+    if (out) out->s = s, out->sp = sp, out->cp = cp;
+    return finish(s, g, gd, gdd, sp, cp);
   }
 
   // f and its derivatives from the modal sums and the excitation phase (sp, cp) at offset s.
@@ -253,6 +248,7 @@ VS_HD T locate_root(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> lo,
     if (r == Halley::Next) continue;
     if (r == Halley::DoneTaylor) {
       taylor_state(lv.b, lv.l, at, step);
+      advance_phase(at.sp, at.cp, lv.b.omega[lv.l] * step);
       at.s = t;
     }
     return t;
@@ -387,8 +383,7 @@ VS_HD void switch_state(const EventLane<T>& lv, LaneState<T>& o, int m, int k, c
   const ModalView<T>& km = lv.km;
   const int l = lv.l, W = lv.W, n = lv.n, from = b.state[l], to = 1 - from;
   const T om = b.omega[l];
-  T sp, cp;
-  lv.phase(o.s, sp, cp);
+  const T sp = o.sp, cp = o.cp;
   const double tau = event_time(b, l, m, k, o.s, cfg);
   if (from == 1) close_contact(lv, contact_q(lv, o), tau, sp, cp, cfg); // release: close the open contact
   T eta[kMaxModes], etad[kMaxModes], gd_old = 0;
@@ -545,7 +540,7 @@ VS_HD void resume_lane_step(const EventLane<T>& lv, LaneState<T>& o, LaneState<T
       return;
     }
     for (int i = 0; i < n; ++i) o.x[i] = at.x[i], o.v[i] = at.v[i];
-    o.s = at.s;
+    o.s = at.s, o.sp = at.sp, o.cp = at.cp;
     propagate_tangents(b, at);
     switch_state(lv, o, m, k, cfg);
     f0 = lv.at_origin(o);
@@ -586,7 +581,8 @@ VS_HD void handle_lane_step(const ModalView<T>& km, const LaneView<T>& b, const 
       b.tx_scratch[static_cast<size_t>(j) * n + i] = txr[j * nw + i * W];
       b.tv_scratch[static_cast<size_t>(j) * n + i] = tvr[j * nw + i * W];
     }
-  end.s = b.h[l];
+  o.sp = lv.sk, o.cp = lv.ck;
+  end.s = b.h[l], end.sp = lv.sk1, end.cp = lv.ck1;
   resume_lane_step(lv, o, end, lv.at_origin(o), lv.at_origin(end), false, 0, m, k, flip, cfg);
 }
 

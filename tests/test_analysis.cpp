@@ -434,7 +434,8 @@ TEST(AnalysisTangent, MatchesFiniteDifferencesAcrossContactsN2) {
   const std::vector<double> paper = {1.36, 1.45, 1.5, 1.65, 1.8, 1.95, 2.1, 2.22, 2.25, 2.30};
   expect_tangent_matches_finite_differences(make_setup(2), paper, kPaperTransient, 1);
   expect_tangent_matches_finite_differences(make_setup(2), paper, kPaperTransient, 3);
-  expect_tangent_matches_finite_differences(stiff_setup(2), {2.62, 2.66, 2.70}, kStiffTransient, 1);
+  // Two periods: 2.62 is P-2 with both impacts in one of its two periods, so one period may hold none.
+  expect_tangent_matches_finite_differences(stiff_setup(2), {2.62, 2.66, 2.70}, kStiffTransient, 2);
 }
 
 TEST(AnalysisTangent, MatchesFiniteDifferencesAcrossContactsN8) {
@@ -580,7 +581,9 @@ TEST(AnalysisIndependence, PaperBandOnEveryTargetAndThreadCount) {
 }
 
 TEST(AnalysisIndependence, ChaoticBandOnEveryTargetAndThreadCount) {
-  expect_independent(stiff_setup(8), 2.5, 2.8, kStiffTransient, kStiffRecord);
+  // 2 x kStiffTransient: the P-2 lane at 2.575 leaves a long chaotic transient after 500 periods on some targets and
+  // not on others (rounding decides when), and only a settled lane has one label on every target.
+  expect_independent(stiff_setup(8), 2.5, 2.8, 2 * kStiffTransient, kStiffRecord);
 }
 
 } // namespace

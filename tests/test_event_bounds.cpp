@@ -71,8 +71,7 @@ TEST(EventBounds, CurvatureAndJerkBoundTheExactTrajectory) {
     for (int k = 1; k <= 3000; ++k) {
       const double t = 3 * b.h[l] * k / 3000;
       const auto p = lv.evaluate(o, t, &at);
-      double sp, cp;
-      lv.phase(t, sp, cp);
+      const double sp = at.sp, cp = at.cp; // the excitation phase at t
       const double om = b.omega[l], z = b.xi[s][l];
       double ddd = -om * om * om * (b.gs[s][l] * cp - b.gc[s][l] * sp); // the forcing's third derivative
       for (int i = 0; i < km.n; ++i) {
