@@ -1,4 +1,5 @@
-// The host's exp and sincos of a lane's modal arguments (inline, so the CPU kernels keep it in their hot loop).
+// The host's exp and sincos of a lane's modal arguments (inline, so the CPU kernels keep it in their hot
+// loop).
 #pragma once
 
 #include "kernels/exp_sincos.hpp"
@@ -16,22 +17,19 @@ namespace vs::kernel {
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-/// exp and sincos of n entries in double batches of instruction set Arch, rounded to T; entries up to the next whole
-/// batch are computed too and ignored (the arrays hold kModeSlots). Reference: xsimd's exp and sincos, 1-2 ulp.
+/// exp and sincos of n entries in batches of T for instruction set Arch; entries up to the next whole batch
+/// are computed too and ignored (the arrays hold kModeSlots). Reference: xsimd's exp and sincos, 1-2 ulp of
+/// T.
 template <class T, class Arch> inline void exp_sincos_batch(T* decay, T* angle, int n, T* e, T* s, T* c) {
-  using B = xsimd::batch<double, Arch>;
+  using B = xsimd::batch<T, Arch>;
   constexpr int w = static_cast<int>(B::size);
   static_assert(kModeSlots % w == 0, "mode slots must be whole batches");
   for (int i = n; i % w != 0; ++i) decay[i] = angle[i] = 0;
   for (int i = 0; i < n; i += w) {
-    alignas(64) double d[w], a[w], eo[w], so[w], co[w];
-    for (int k = 0; k < w; ++k) d[k] = decay[i + k], a[k] = angle[i + k];
-    xsimd::exp(B::load_aligned(d)).store_aligned(eo);
-    const auto [bs, bc] = xsimd::sincos(B::load_aligned(a));
-    bs.store_aligned(so);
-    bc.store_aligned(co);
-    for (int k = 0; k < w; ++k)
-      e[i + k] = static_cast<T>(eo[k]), s[i + k] = static_cast<T>(so[k]), c[i + k] = static_cast<T>(co[k]);
+    xsimd::exp(B::load_unaligned(decay + i)).store_unaligned(e + i);
+    const auto [bs, bc] = xsimd::sincos(B::load_unaligned(angle + i));
+    bs.store_unaligned(s + i);
+    bc.store_unaligned(c + i);
   }
 }
 #if defined(__GNUC__) && !defined(__clang__)
