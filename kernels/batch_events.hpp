@@ -258,17 +258,19 @@ void taylor_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* 
   const auto in1 = L::ones(b.state);
   const B d = L::load(steps);
   const auto move = d != B(T(0));
-  const B two(T(2)), six(T(6));
+  int32_t keep[W];
+  for (int l = 0; l < W; ++l) keep[l] = found[l];
+  const auto put = L::ones(keep);
+  const B half(T(0.5)), six(T(6)); // x * 0.5 rounds as x / 2 does
   for (int i = 0; i < b.n; ++i) {
     const size_t at = static_cast<size_t>(i) * W;
     const B tz = L::pick(in1, b.two_zw, at), w2 = L::pick(in1, b.w2, at), x = L::load(z.ax + at),
             v = L::load(z.av + at);
     const B a = -tz * v - w2 * x, j = -tz * a - w2 * v, q = -tz * j - w2 * a;
-    alignas(64) T xs[W], vs[W];
-    L::store(xs, xsimd::select(move, x + d * (v + d * (a / two + d * j / six)), x));
-    L::store(vs, xsimd::select(move, v + d * (a + d * (j / two + d * q / six)), v));
-    for (int l = 0; l < W; ++l)
-      if (found[l]) z.rx[at + l] = xs[l], z.rv[at + l] = vs[l];
+    const B xn = xsimd::select(move, x + d * (v + d * (a * half + d * j / six)), x);
+    const B vn = xsimd::select(move, v + d * (a + d * (j * half + d * q / six)), v);
+    L::store(z.rx + at, xsimd::select(put, xn, L::load(z.rx + at)));
+    L::store(z.rv + at, xsimd::select(put, vn, L::load(z.rv + at)));
   }
 }
 
