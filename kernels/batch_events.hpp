@@ -446,6 +446,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   }
   LaneTask<T> task[W];
   bool root[W];
+  int32_t written[W] = {}; // lanes that switched and completed: their step-end state (ex, ev) goes to the write buffer
   for (int l = 0; l < W; ++l) {
     z.os[l] = 0, z.sp[l] = sk, z.cp[l] = ck;
     if (flagged[l] && lane_step_admissible(b, l)) task[l].phase = LanePhase::Search;
@@ -471,21 +472,21 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
         q.lo = q.f0, q.hi = q.f1, q.len = q.f1.s - q.f0.s, q.it = 0;
         q.phase = LanePhase::Root;
         root[l] = any_root = true;
-      } else { // no crossing left (Clear), or bisection needed (Split: the per-lane code carries on)
+      } else if (c == Interval::Clear) { // complete_lane_step, its state write-back deferred to the rows below
         const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-        // complete_lane_step reads the states only after a switch or at a turning point toward one.
-        if (c == Interval::Split || q.moved || (m >= cfg.transient && q.f0.d > 0 && q.f1.d < 0)) {
-          gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
-          gather_lane(z.ex, z.ev, b.h[l], sk1, ck1, l, n, W, end);
-        }
-        if (c == Interval::Clear)
-          complete_lane_step(lv, o, end, q.f0, q.f1, q.moved, m, flip, cfg);
-        else
-          resume_lane_step(lv, o, end, q.f0, q.f1, q.moved, q.events, m, k, flip, cfg);
+        if (grazing_turn(q.f0, q.f1, m, cfg)) gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+        check_lane_step_end(lv, o, q.f0, q.f1, m, cfg);
+        if (q.moved) b.fprev[l] = q.f1.f, written[l] = 1;
+        q.phase = LanePhase::Idle;
+      } else { // bisection needed (Split): the per-lane code carries on
+        const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
+        gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+        gather_lane(z.ex, z.ev, b.h[l], sk1, ck1, l, n, W, end);
+        resume_lane_step(lv, o, end, q.f0, q.f1, q.moved, q.events, m, k, flip, cfg);
         q.phase = LanePhase::Idle;
       }
     }
-    if (!any_root) return;
+    if (!any_root) break;
     hermite_lanes<T, Arch>(task, root); // the Halley iterations start from the quintic Hermite roots
     for (int l = 0; l < W; ++l) root[l] = false;
     for (bool searching = true; searching;) { // Halley iterations until every lane has its root
@@ -538,6 +539,13 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
       ++task[l].events;
       task[l].phase = LanePhase::Search;
     }
+  }
+  const auto put = L::ones(written);
+  T* xo = b.x_write(flip);
+  T* vo = b.v_write(flip);
+  for (size_t i = 0; i < nw; i += W) {
+    L::store(xo + i, xsimd::select(put, L::load(z.ex + i), L::load(xo + i)));
+    L::store(vo + i, xsimd::select(put, L::load(z.ev + i), L::load(vo + i)));
   }
 }
 

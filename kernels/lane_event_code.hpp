@@ -497,16 +497,30 @@ template <class T> VS_HD bool lane_step_admissible(const LaneView<T>& b, int l) 
   return true;
 }
 
-// The end of lane l's event step once no crossing is left in (o.s, h]: grazing approach, and the step-end state
+// Whether the end of an event step from f0 to f1 is a turning point toward a switch that did not happen (a graze),
+// whose depth the record keeps.
+template <class T> VS_HD bool grazing_turn(Sample<T> f0, Sample<T> f1, int m, const KernelConfig& cfg) {
+  return m >= cfg.transient && f0.d > 0 && f1.d < 0;
+}
+
+// The checks at the end of lane l's event step once no crossing is left in (o.s, h]: a non-finite step end, and the
+// grazing approach (o is read only at a grazing turn).
+template <class T>
+VS_HD void check_lane_step_end(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> f0, Sample<T> f1, int m,
+                               const KernelConfig& cfg) {
+  const LaneView<T>& b = lv.b;
+  if (!std::isfinite(f1.f)) b.status[lv.l] = kLaneNonFinite;
+  if (grazing_turn(f0, f1, m, cfg)) b.approach[lv.l] = std::min(b.approach[lv.l], -turning_max(lv, o, f0, f1));
+}
+
+// The end of lane l's event step once no crossing is left in (o.s, h]: check_lane_step_end, and the step-end state
 // `end`, its tangents and f1 written back if the lane switched.
 template <class T>
 VS_HD void complete_lane_step(const EventLane<T>& lv, const LaneState<T>& o, const LaneState<T>& end, Sample<T> f0,
                               Sample<T> f1, bool moved, int m, bool flip, const KernelConfig& cfg) {
   const LaneView<T>& b = lv.b;
   const int l = lv.l, W = lv.W, n = lv.n;
-  if (!std::isfinite(f1.f)) b.status[l] = kLaneNonFinite;
-  if (m >= cfg.transient && f0.d > 0 && f1.d < 0) // a turning point toward a switch that did not happen
-    b.approach[l] = std::min(b.approach[l], -turning_max(lv, o, f0, f1));
+  check_lane_step_end(lv, o, f0, f1, m, cfg);
   if (!moved) return;
   T* xw = b.x_write(flip) + l;
   T* vw = b.v_write(flip) + l;
