@@ -96,6 +96,7 @@ bool step_batch(const ModalView<T>& mv, const LaneView<T>& b, const PhaseView<T>
     int count = 0;
     for (int l = 0; l < W; ++l) count += flagged[l] = !(std::max(f_start[l], f_end[l]) + margin[l] < 0);
     if (!Tangents && count >= kBatchEventMinLanes && cfg.batch_events && !b.on_switch) {
+      if (b.batch_calls) ++*b.batch_calls;
       handle_batch_step<T, Arch>(mv, b, pv, flagged, m, k, flip, cfg);
       return true;
     }

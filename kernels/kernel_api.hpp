@@ -92,6 +92,9 @@ struct LaneResults {
 /// Appends the lanes of `part` after those of `all` (CSR offsets shifted).
 void append_results(LaneResults& all, const LaneResults& part);
 
+/// Calls of the batch event handler (kernels/batch_events.hpp) by run_lanes in this process so far (diagnostic).
+int64_t batch_handler_calls();
+
 /// Advances every lane through transient + record periods from rest (or from `starts`); fills `out`.
 void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
                Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts = nullptr);

@@ -36,6 +36,7 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   status.assign(W, kLaneOk);
   count.assign(W, 0);
   switches.assign(W, 0);
+  batch_calls = 0;
   tau_in.assign(W, 0);
   period_in.assign(W, 0);
   capacity = cfg.max_impacts_per_period * cfg.record;
@@ -160,7 +161,7 @@ template <class T> LaneView<T> LaneBlock<T>::view() {
   v.lyap_blocks = lyap_blocks.data(), v.strobe_ring = strobe_ring.data(),
   v.strobe_ring_state = strobe_ring_state.data();
   v.on_switch = on_switch, v.switch_ctx = switch_ctx, v.exp_sincos = exp_sincos;
-  v.event_scratch = event_scratch.data();
+  v.event_scratch = event_scratch.data(), v.batch_calls = &batch_calls;
   v.safety = safety, v.resolution = resolution, v.root_tolerance = root_tolerance;
   return v;
 }

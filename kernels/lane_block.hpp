@@ -63,6 +63,7 @@ template <class T> struct LaneBlock {
   ExpSincosFn<T> exp_sincos = nullptr;    ///< the batch exp/sincos of the event code (null: SSE2, the reference)
   void* switch_ctx = nullptr;
   aligned_vector<T> event_scratch; ///< buffers of the batch event handler (kernels/batch_events.hpp)
+  int64_t batch_calls = 0;         ///< calls of the batch event handler since init (diagnostic)
   double safety = 1;               ///< KernelConfig::safety
   double resolution = 0;           ///< KernelConfig::graze_resolution
   double root_tolerance = 0;       ///< KernelConfig::root_tolerance

@@ -68,7 +68,8 @@ template <class T> struct LaneView {
   SwitchHook on_switch = nullptr;       ///< host only
   ExpSincosFn<T> exp_sincos = nullptr;  ///< host only: the target's batch exp/sincos (null: SSE2, or the GPU's)
   void* switch_ctx = nullptr;
-  T* event_scratch = nullptr; ///< host only: the batch event handler's buffers (kernels/batch_events.hpp)
+  T* event_scratch = nullptr;     ///< host only: the batch event handler's buffers (kernels/batch_events.hpp)
+  int64_t* batch_calls = nullptr; ///< host only, if set: counts the batch event handler's calls
   double safety = 1, resolution = 0, root_tolerance = 0;
 
   /// Number of Lyapunov blocks of the record.

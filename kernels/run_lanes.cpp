@@ -8,6 +8,7 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -16,6 +17,9 @@
 namespace vs {
 
 namespace {
+
+// Calls of the batch event handler in this process (summed per block, so no contention in the lane loop).
+std::atomic<int64_t> g_batch_calls{0};
 
 bool cpu_has(Target t) {
   const auto a = xsimd::available_architectures();
@@ -86,6 +90,7 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
       b.init(km, lanes.data() + first, starts ? starts->data() + first : nullptr, width, width, cfg);
       b.exp_sincos = tail ? nullptr : batch_math;
       (tail ? scalar : batch)(km, b, cfg, ph);
+      g_batch_calls.fetch_add(b.batch_calls, std::memory_order_relaxed);
       for (int l = 0; l < width; ++l) {
         const auto* begin = b.impacts.data() + static_cast<size_t>(l) * b.capacity;
         per_lane[first + l].assign(begin, begin + b.count[l]);
@@ -101,6 +106,10 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
 }
 
 } // namespace
+
+int64_t batch_handler_calls() {
+  return g_batch_calls.load(std::memory_order_relaxed);
+}
 
 std::vector<Target> available_targets() {
   std::vector<Target> t;

@@ -35,9 +35,9 @@ std::vector<LaneSpec> event_lanes(const ModalModel& m) {
   return lanes;
 }
 
-// Whole runs with the batch handler and with the per-lane one on every SIMD target and precision, compared bit for
-// bit: `lanes` of `p` over transient + record periods, at most `per_period` impacts recorded per period. Returns how
-// many lanes of the last run ended with `status`.
+// Whole runs with the batch handler (which must have run) and with the per-lane one on every SIMD target and
+// precision, compared bit for bit: `lanes` of `p` over transient + record periods, at most `per_period` impacts
+// recorded per period. Returns how many lanes of the last run ended with `status`.
 int expect_batch_equals_per_lane(const Params& p, const std::vector<LaneSpec>& lanes, int transient, int record,
                                  int per_period = 16, int32_t status = kLaneOk) {
   const ModalModel m = solve_modes(p).modal();
@@ -51,9 +51,13 @@ int expect_batch_equals_per_lane(const Params& p, const std::vector<LaneSpec>& l
       cfg.record = record;
       cfg.max_impacts_per_period = per_period;
       LaneResults batch, single;
+      const int64_t calls0 = batch_handler_calls();
       run_lanes(m, lanes, cfg, prec, t, batch);
+      const int64_t calls1 = batch_handler_calls();
       cfg.batch_events = false;
       run_lanes(m, lanes, cfg, prec, t, single);
+      EXPECT_GT(calls1, calls0) << "the batch handler never ran";
+      EXPECT_EQ(batch_handler_calls(), calls1) << "the per-lane reference ran the batch handler";
       int64_t switches = 0;
       for (int64_t s : single.switches) switches += s;
       EXPECT_GT(switches, 100);
