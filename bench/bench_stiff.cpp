@@ -56,6 +56,7 @@ void BM_StiffKernel(benchmark::State& state) {
   KernelConfig cfg;
   cfg.transient = kPeriods / 2;
   cfg.record = kPeriods / 2;
+  cfg.drop_unexcited = false; // all N modes, as Odeint integrates them
   LaneResults out;
   for (auto _ : state) {
     run_lanes(m, lanes, cfg, Precision::Double, Target::Scalar, out);

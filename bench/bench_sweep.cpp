@@ -15,9 +15,6 @@
 namespace vs::bench {
 namespace {
 
-// One sweep of `lanes` lanes over `periods` periods; args: target (vs::Target as int), prec (0 double, 1 float),
-// threads, modes, lanes, periods. Counters: lane_periods, events (state switches, i.e. contact starts and ends),
-// impacts (recorded contacts), gflops (flop count of the vector loop, flop_count.hpp) per second; batch_width.
 // The sweep settings of a BM_Sweep-style case from its arguments (target, prec, threads, modes, lanes, periods).
 SweepSpec spec_of(const benchmark::State& state) {
   SweepSpec spec;
@@ -28,8 +25,12 @@ SweepSpec spec_of(const benchmark::State& state) {
   return spec;
 }
 
-void BM_Sweep(benchmark::State& state) {
-  const SweepSpec spec = spec_of(state);
+// One sweep of `lanes` lanes over `periods` periods; args: target (vs::Target as int), prec (0 double, 1 float),
+// threads, modes, lanes, periods. Counters: lane_periods, events (state switches, i.e. contact starts and ends),
+// impacts (recorded contacts), gflops (flop count of the vector loop, flop_count.hpp) per second; batch_width.
+void sweep_case(benchmark::State& state, bool drop_unexcited) {
+  SweepSpec spec = spec_of(state);
+  spec.kernel.drop_unexcited = drop_unexcited;
   const Target target = spec.target;
   const Precision precision = spec.precision;
   const int modes = static_cast<int>(state.range(3));
@@ -59,7 +60,19 @@ void BM_Sweep(benchmark::State& state) {
       benchmark::Counter(n * lane_steps * flops_per_lane_step(modes) * 1e-9, benchmark::Counter::kIsRate);
   state.counters["batch_width"] = batch_width(target, precision);
   state.counters["lanes_failed"] = static_cast<double>(failed);
+  state.counters["modes_propagated"] = r.lanes.modes_propagated;
   state.SetLabel(target_name(target) + (precision == Precision::Double ? " double" : " float"));
+}
+
+// The sweep on all N modes (the kernel's cost at N, as Odeint integrates them).
+void BM_Sweep(benchmark::State& state) {
+  sweep_case(state, false);
+}
+
+// The sweep as a user runs it: the modes nothing excites (the paper structure's antisymmetric half) are dropped;
+// counters as BM_Sweep, the flop count still that of all N modes.
+void BM_SweepDropped(benchmark::State& state) {
+  sweep_case(state, true);
 }
 
 // The propagate-and-detect loop alone: the BM_Sweep workload (args as there) with a clearance of 1 m, which no lane
@@ -109,6 +122,11 @@ const bool registered = [] {
         for (int64_t lanes : {16384, 65536}) b->Args({kind[0], kind[1], threads, 2, lanes, 2});
       b->UseRealTime()->Unit(benchmark::kMillisecond);
     }
+  auto* dropped = benchmark::RegisterBenchmark("BM_SweepDropped", BM_SweepDropped);
+  dropped->ArgNames({"target", "prec", "threads", "modes", "lanes", "periods"});
+  for (const auto& kind : kinds)
+    for (int64_t threads : {1, 2}) dropped->Args({kind[0], kind[1], threads, 8, 4096, 40});
+  dropped->UseRealTime()->Unit(benchmark::kMillisecond);
   // The loop alone: 4096 lanes, N = 8, 200 periods (about as long as one BM_Sweep case), every kind on 1 and 2 threads.
   auto* loop = benchmark::RegisterBenchmark("BM_Loop", BM_Loop);
   loop->ArgNames({"target", "prec", "threads", "modes", "lanes", "periods"});

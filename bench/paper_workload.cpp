@@ -32,6 +32,7 @@ KernelConfig sweep_config(int periods) {
   KernelConfig cfg;
   cfg.transient = periods / 2;
   cfg.record = periods - cfg.transient;
+  cfg.drop_unexcited = false; // the kernel's cost at N modes, as Odeint integrates them (BM_SweepDropped: default)
   return cfg;
 }
 

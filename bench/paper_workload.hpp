@@ -17,7 +17,8 @@ const ModalModel& paper_model(int modes);
 /// `count` lanes of the paper preset with omega* evenly spread over [kOmegaMin, kOmegaMax].
 std::vector<LaneSpec> paper_lanes(const ModalModel& model, int count);
 
-/// Kernel settings of a benchmark run: `periods` excitation periods, half transient and half recorded.
+/// Kernel settings of a benchmark run: `periods` excitation periods, half transient and half recorded, all N modes
+/// propagated.
 KernelConfig sweep_config(int periods);
 
 /// Periods a sweep of `lanes` lanes with `modes` modes runs: 40 (20 + 20) up to 4096 lanes at 8 modes, fewer beyond

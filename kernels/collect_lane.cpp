@@ -23,6 +23,7 @@ void size_results(LaneResults& out, int n, int N, const KernelConfig& cfg) {
   out.tangent.assign(nt > 1 ? static_cast<size_t>(n) * nt * 2 * N : 0, 0);
   out.strobe.assign(static_cast<size_t>(n) * ns * 2 * N, 0);
   out.strobe_state.assign(static_cast<size_t>(n) * ns, 0);
+  out.modes_propagated = N;
 }
 
 template <class T>

@@ -30,6 +30,9 @@ struct KernelConfig {
   int strobe = 0;   ///< stroboscopic states kept per lane: the last `strobe` period boundaries (period detection)
   bool group_steps = true;  ///< SIMD targets take event-free runs of steps in register groups (false: one by one)
   bool batch_events = true; ///< SIMD blocks handle their flagged lanes in lock step (false: one at a time)
+  /// Without tangents, modes that neither the forcing nor the contact reaches (model/excited_modes.hpp) are not
+  /// propagated when every start is 0 in them: they stay 0, and the results carry them as 0 (false: all N).
+  bool drop_unexcited = true;
 };
 
 /// Initial state of a lane at t = 0 (default: rest in S0, or S1 when c < 0): state and eta, eta' (N each, d/dt*).
@@ -87,6 +90,7 @@ struct LaneResults {
   /// strobe > 0: the last strobe period-boundary states, oldest first: [l][k][2N] and [l][k].
   std::vector<double> strobe;
   std::vector<int32_t> strobe_state;
+  int modes_propagated = 0; ///< modes per state the kernel advanced: N, or fewer with drop_unexcited
 };
 
 /// Appends the lanes of `part` after those of `all` (CSR offsets shifted).

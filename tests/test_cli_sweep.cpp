@@ -90,6 +90,30 @@ TEST(CliSweep, ModalFileDrivesTheSameSweep) {
   EXPECT_EQ(a.time, b.time);
 }
 
+// The paper structure's antisymmetric modes are dropped by default and propagated with --all-modes: the file says
+// which (modes_propagated), and the contacts agree to rounding.
+TEST(CliSweep, AllModesPropagatesTheDroppedModesToTheSameContacts) {
+  ScratchDir dir;
+  const std::vector<std::string> common = {"sweep",       "--preset", "paper2007", "--omega", "0.6:3.4:11",
+                                           "--transient", "30",       "--record",  "8",       "--quiet"};
+  auto dropped = common, all = common;
+  dropped.insert(dropped.end(), {"--out", dir.file("d.h5")});
+  all.insert(all.end(), {"--all-modes", "--out", dir.file("a.h5")});
+  ASSERT_TRUE(run_cli(dropped).ok());
+  ASSERT_TRUE(run_cli(all).ok());
+  EXPECT_EQ(H5Reader(dir.file("d.h5")).read_int_attr("/", "modes_propagated"), 4);
+  EXPECT_EQ(H5Reader(dir.file("a.h5")).read_int_attr("/", "modes_propagated"), 8);
+  const SweepFile a = read_sweep(dir.file("d.h5")), b = read_sweep(dir.file("a.h5"));
+  ASSERT_EQ(a.offsets, b.offsets);
+  ASSERT_GT(b.impulse.size(), 0u);
+  double scale = 0;
+  for (double v : b.impulse) scale = std::max(scale, std::abs(v));
+  for (size_t i = 0; i < b.impulse.size(); ++i) {
+    EXPECT_NEAR(a.impulse[i], b.impulse[i], 1e-12 * scale);
+    EXPECT_NEAR(a.time[i], b.time[i], 1e-12 * b.time[i]);
+  }
+}
+
 // Each bad input: exit code 2, a message naming the problem, and no file written.
 TEST(CliSweep, BadInputExitsTwoAndWritesNothing) {
   ScratchDir dir;

@@ -37,10 +37,11 @@ ModalModel model_of(int n, double k = 1.33e6, double xi1 = 0.01) {
   return solve_modes(p).modal();
 }
 
-// Runs lanes and returns the results.
-LaneResults run(const ModalModel& m, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, Precision prec,
+// Runs lanes on all N modes (as Odeint integrates them) and returns the results.
+LaneResults run(const ModalModel& m, const std::vector<LaneSpec>& lanes, KernelConfig cfg, Precision prec,
                 Target target) {
   LaneResults out;
+  cfg.drop_unexcited = false;
   run_lanes(m, lanes, cfg, prec, target, out);
   return out;
 }

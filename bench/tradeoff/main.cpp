@@ -65,6 +65,7 @@ public:
   explicit Study(const Options& o) : o_(o), model_(paper_model(o.modes)), lanes_(paper_lanes(model_, o.lanes)) {
     cfg_.transient = o.transient;
     cfg_.record = o.record;
+    cfg_.drop_unexcited = false; // every point at its N, like the Odeint points
   }
 
   // Selects the lanes, runs the references, times every point in interleaved rounds and measures its error;

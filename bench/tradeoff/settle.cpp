@@ -9,6 +9,7 @@ std::vector<LaneStart> settle(const ModalModel& model, const std::vector<LaneSpe
   KernelConfig cfg;
   cfg.transient = periods - 1;
   cfg.record = 1;
+  cfg.drop_unexcited = false;
   LaneResults r;
   run_lanes(model, lanes, cfg, precision, target, r);
   const size_t N = model.modes;

@@ -25,6 +25,8 @@ void RunOptions::add_to(CLI::App& app) {
   app.add_option("--target", target, "instruction set: best, scalar, sse2, avx2, avx512");
   app.add_option("--steps-per-period", steps, "kernel grid per excitation period (default 32)");
   app.add_option("--modal", modal_file, "read modal data from this HDF5 file instead of solving the modes");
+  app.add_flag("--all-modes", all_modes,
+               "propagate the modes nothing excites too (default: dropped, exact; docs/model-selection.md)");
 }
 
 SweepSpec RunOptions::spec(bool allow_auto) const {
@@ -40,6 +42,7 @@ SweepSpec RunOptions::spec(bool allow_auto) const {
   s.kernel.transient = transient;
   s.kernel.record = record;
   s.kernel.steps_per_period = steps;
+  s.kernel.drop_unexcited = !all_modes;
   s.threads = threads;
   if (precision == "double" || (allow_auto && precision == "auto"))
     s.precision = Precision::Double;

@@ -96,6 +96,7 @@ void write_sweep_h5(const std::string& path, const ModalModel& model, const Swee
   w.set_double_attr("/", "L", model.L);
   w.set_double_attr("/", "contact_k", model.k);
   w.set_int_attr("/", "modes", model.modes);
+  w.set_int_attr("/", "modes_propagated", result.lanes.modes_propagated);
   w.set_string_attr("/", "precision",
                     meta.precision_auto                   ? "auto"
                     : spec.precision == Precision::Double ? "double"
