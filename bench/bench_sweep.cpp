@@ -56,8 +56,8 @@ void sweep_case(benchmark::State& state, bool drop_unexcited) {
   state.counters["events"] = benchmark::Counter(n * static_cast<double>(switches), benchmark::Counter::kIsRate);
   state.counters["impacts"] =
       benchmark::Counter(n * static_cast<double>(r.lanes.impacts.size()), benchmark::Counter::kIsRate);
-  state.counters["gflops"] =
-      benchmark::Counter(n * lane_steps * flops_per_lane_step(modes) * 1e-9, benchmark::Counter::kIsRate);
+  state.counters["gflops"] = benchmark::Counter(n * lane_steps * flops_per_lane_step(r.lanes.modes_propagated) * 1e-9,
+                                                benchmark::Counter::kIsRate);
   state.counters["batch_width"] = batch_width(target, precision);
   state.counters["lanes_failed"] = static_cast<double>(failed);
   state.counters["modes_propagated"] = r.lanes.modes_propagated;
@@ -70,7 +70,7 @@ void BM_Sweep(benchmark::State& state) {
 }
 
 // The sweep as a user runs it: the modes nothing excites (the paper structure's antisymmetric half) are dropped;
-// counters as BM_Sweep, the flop count still that of all N modes.
+// counters as BM_Sweep, the flop count that of the modes propagated.
 void BM_SweepDropped(benchmark::State& state) {
   sweep_case(state, true);
 }

@@ -90,8 +90,9 @@ TEST(CliSweep, ModalFileDrivesTheSameSweep) {
   EXPECT_EQ(a.time, b.time);
 }
 
-// The paper structure's antisymmetric modes are dropped by default and propagated with --all-modes: the file says
-// which (modes_propagated), and the contacts agree to rounding.
+// The paper structure's antisymmetric modes are dropped by default (also with --precision auto and with
+// --continuation, which put lanes together one by one) and propagated with --all-modes: the file says which
+// (modes_propagated), and the contacts agree to rounding.
 TEST(CliSweep, AllModesPropagatesTheDroppedModesToTheSameContacts) {
   ScratchDir dir;
   const std::vector<std::string> common = {"sweep",       "--preset", "paper2007", "--omega", "0.6:3.4:11",
@@ -103,6 +104,15 @@ TEST(CliSweep, AllModesPropagatesTheDroppedModesToTheSameContacts) {
   ASSERT_TRUE(run_cli(all).ok());
   EXPECT_EQ(H5Reader(dir.file("d.h5")).read_int_attr("/", "modes_propagated"), 4);
   EXPECT_EQ(H5Reader(dir.file("a.h5")).read_int_attr("/", "modes_propagated"), 8);
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--precision", "auto"}, std::vector<std::string>{"--continuation", "up"}}) {
+    auto args = common;
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.insert(args.end(), {"--out", dir.file("x.h5")});
+    ASSERT_TRUE(run_cli(args).ok()) << extra[0];
+    EXPECT_EQ(H5Reader(dir.file("x.h5")).read_int_attr("/", "modes_propagated"), 4) << extra[0];
+    std::filesystem::remove(dir.file("x.h5"));
+  }
   const SweepFile a = read_sweep(dir.file("d.h5")), b = read_sweep(dir.file("a.h5"));
   ASSERT_EQ(a.offsets, b.offsets);
   ASSERT_GT(b.impulse.size(), 0u);

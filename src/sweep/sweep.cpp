@@ -79,6 +79,7 @@ LaneResults lane_of(const LaneResults& r, int64_t c, int N, const KernelConfig& 
   const size_t sn = static_cast<size_t>(cfg.strobe) * 2 * N;
   o.strobe.assign(r.strobe.begin() + c * sn, r.strobe.begin() + (c + 1) * sn);
   o.strobe_state.assign(r.strobe_state.begin() + c * cfg.strobe, r.strobe_state.begin() + (c + 1) * cfg.strobe);
+  o.modes_propagated = r.modes_propagated;
   return o;
 }
 
