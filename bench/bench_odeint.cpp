@@ -1,6 +1,7 @@
 // The baseline a user would write instead of the kernel: the same sweep through Boost.Odeint's dense-output
-// Dormand-Prince with bisection event location (tests/support/odeint_oracle.cpp), at tolerances 1e-6 .. 1e-12, with
-// its impulse error against the kernel so that the two can be compared at equal accuracy.
+// Dormand-Prince with bisection event location (tests/support/odeint_oracle.cpp), at tolerances 1e-6 .. 1e-13, with
+// its impulse error and the kernel's against one high-precision reference so that the two can be compared at equal
+// accuracy.
 //
 // Error measure. A lane's impulse error is max_k |I_k - I_k^ref| / max_k |I_k^ref| over its recorded contacts (relative
 // to the lane's largest impulse: near-grazing contacts with impulses 1e-3 of the largest would otherwise turn an
@@ -8,11 +9,13 @@
 // max over impacts of |I_k - I_k^ref| / |I_k^ref|. Lanes whose contact count differs from the reference's (a graze seen
 // by one and not the other) cannot be compared impact by impact: `lanes_mismatched` counts them; they are left out.
 //
-// Equal accuracy. The kernel propagates every mode in closed form, so its only errors are rounding and root location;
-// `kernel_impulse_rel_err` is its error against odeint at 1e-13 (which also contains that integration's own error,
-// about 1e-11: odeint does not get below it at any tolerance). odeint's `impulse_rel_err` at tol is measured against
-// the kernel. odeint is at equal accuracy at the loosest tol whose impulse_rel_err <= kernel_impulse_rel_err; where no
-// tested tol gets there, the tightest one stands in (which favours odeint). tools/perf-report applies this rule.
+// Reference: the scalar path in long double (x87, 64-bit mantissa) with the root tolerance of its own precision: the
+// closed-form propagation leaves rounding and root location as the only errors, both about 2000 times smaller there
+// than in double. Both the kernel's error (`kernel_impulse_rel_err`, widest SIMD target, double) and odeint's
+// (`impulse_rel_err` at each tol) are measured against it. Equal accuracy: the loosest tol whose impulse_rel_err <=
+// kernel_impulse_rel_err; where no tested tol gets there, odeint's own accuracy floor stands in: the loosest tol
+// within twice the smallest impulse_rel_err of all tested tols (which favours odeint: it is then less accurate than
+// the kernel, and tighter tolerances would only cost it more). tools/perf-report applies this rule.
 #include "bench/paper_workload.hpp"
 #include "support/odeint_oracle.hpp"
 
@@ -31,8 +34,6 @@ namespace {
 
 using Impacts = std::vector<std::vector<ImpactRecord>>;
 
-// Tolerance of the integration the kernel's own error is measured against.
-constexpr double kTightTol = 1e-13;
 // Lanes and periods of every odeint benchmark (omega* spread as in BM_Sweep) and the modes of the model.
 constexpr int kLanes = 32, kPeriods = 40, kModes = 8;
 
@@ -73,13 +74,21 @@ ImpulseError impulse_error(const Impacts& got, const Impacts& want) {
   return e;
 }
 
-// The kernel's impacts (widest SIMD target, double) and its error against the tight odeint run.
+// Impacts of every lane of a kernel run.
+Impacts impacts_of(const LaneResults& out) {
+  Impacts r;
+  for (size_t l = 0; l + 1 < out.offsets.size(); ++l)
+    r.emplace_back(out.impacts.begin() + out.offsets[l], out.impacts.begin() + out.offsets[l + 1]);
+  return r;
+}
+
+// The long double reference's impacts and the kernel's error (widest SIMD target, double) against them.
 struct Reference {
-  Impacts kernel;
+  Impacts exact;
   ImpulseError kernel_error;
 };
 
-// The reference of (modes, lanes, periods), computed on first use (the tight run on two threads) and kept.
+// The reference of (modes, lanes, periods), computed on first use and kept.
 const Reference& reference(int modes, int lane_count, int periods) {
   static std::map<std::tuple<int, int, int>, Reference> cache; // benchmarks run one at a time
   const auto key = std::make_tuple(modes, lane_count, periods);
@@ -88,18 +97,18 @@ const Reference& reference(int modes, int lane_count, int periods) {
   const std::vector<LaneSpec> lanes = paper_lanes(model, lane_count);
   const KernelConfig cfg = sweep_config(periods);
   Reference r;
-  LaneResults out;
-  run_lanes(model, lanes, cfg, Precision::Double, Target::Best, out);
-  for (size_t l = 0; l < lanes.size(); ++l)
-    r.kernel.emplace_back(out.impacts.begin() + out.offsets[l], out.impacts.begin() + out.offsets[l + 1]);
+  LaneResults exact, kernel;
   omp_set_num_threads(2);
-  r.kernel_error = impulse_error(r.kernel, odeint_sweep(model, lanes, cfg, kTightTol));
+  run_lanes(model, lanes, cfg, Precision::LongDouble, Target::Scalar, exact);
+  run_lanes(model, lanes, cfg, Precision::Double, Target::Best, kernel);
+  r.exact = impacts_of(exact);
+  r.kernel_error = impulse_error(impacts_of(kernel), r.exact);
   return cache.emplace(key, std::move(r)).first->second;
 }
 
 // The sweep through odeint; args: tol (as -log10 tol), threads, modes, lanes, periods. Counters: lane_periods and
-// impacts per second, impulse_rel_err, impulse_rel_err_each, lanes_mismatched against the kernel, and the kernel's
-// own kernel_impulse_rel_err, kernel_impulse_rel_err_each, kernel_lanes_mismatched against odeint at 1e-13.
+// impacts per second, impulse_rel_err, impulse_rel_err_each, lanes_mismatched against the long double reference, and
+// the kernel's kernel_impulse_rel_err, kernel_impulse_rel_err_each, kernel_lanes_mismatched against the same.
 void BM_Odeint(benchmark::State& state) {
   const double tol = std::pow(10.0, -static_cast<double>(state.range(0)));
   const int threads = static_cast<int>(state.range(1)), modes = static_cast<int>(state.range(2));
@@ -114,7 +123,7 @@ void BM_Odeint(benchmark::State& state) {
     got = odeint_sweep(model, lanes, cfg, tol);
     benchmark::DoNotOptimize(got.data());
   }
-  const ImpulseError err = impulse_error(got, ref.kernel);
+  const ImpulseError err = impulse_error(got, ref.exact);
   size_t impacts = 0;
   for (const auto& v : got) impacts += v.size();
   const double n = static_cast<double>(state.iterations()), lane_periods = static_cast<double>(lane_count) * periods;
@@ -131,7 +140,7 @@ void BM_Odeint(benchmark::State& state) {
 
 BENCHMARK(BM_Odeint)
     ->ArgNames({"tol", "threads", "modes", "lanes", "periods"})
-    ->ArgsProduct({{6, 8, 10, 11, 12}, {1, 2}, {kModes}, {kLanes}, {kPeriods}})
+    ->ArgsProduct({{6, 8, 10, 11, 12, 13}, {1, 2}, {kModes}, {kLanes}, {kPeriods}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
