@@ -25,8 +25,6 @@ void RunOptions::add_to(CLI::App& app) {
   app.add_option("--target", target, "instruction set: best, scalar, sse2, avx2, avx512");
   app.add_option("--steps-per-period", steps, "kernel grid per excitation period (default 32)");
   app.add_option("--modal", modal_file, "read modal data from this HDF5 file instead of solving the modes");
-  app.add_flag("--all-modes", all_modes,
-               "propagate the modes nothing excites too (default: dropped, exact; docs/model-selection.md)");
 }
 
 SweepSpec RunOptions::spec(bool allow_auto) const {

@@ -17,11 +17,11 @@ struct ModalSource {
   std::string source; ///< "exact" or the modal file
 };
 
-/// --transient, --record, --precision, --threads, --target, --steps-per-period, --modal, --all-modes.
+/// --transient, --record, --precision, --threads, --target, --steps-per-period, --modal.
 struct RunOptions {
   int transient = 100, record = 50, steps = 32, threads = 0;
   std::string precision = "double", target = "best", modal_file;
-  bool all_modes = false;
+  bool all_modes = false; ///< sweep's --all-modes (the other commands never drop modes)
 
   void add_to(CLI::App& app);
   /// Validated kernel settings; throws UsageError. With allow_auto, --precision auto is accepted (and gives Double:

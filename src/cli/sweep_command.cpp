@@ -106,6 +106,8 @@ Command add_sweep_command(CLI::App& app) {
   opt->params.allow_auto_modes = true;
   opt->params.add_to(*sub);
   opt->run.add_to(*sub);
+  sub->add_flag("--all-modes", opt->run.all_modes,
+                "propagate the modes nothing excites too (default: dropped, exact; docs/model-selection.md)");
   opt->autos.add_to(*sub);
   sub->add_option("--omega", opt->omega, "frequency grid MIN:MAX:COUNT in omega* = omega / omega_1");
   sub->add_option("--omega-list", opt->omega_list, "frequencies a,b,c in omega*");
