@@ -26,6 +26,24 @@ void size_results(LaneResults& out, int n, int N, const KernelConfig& cfg) {
   out.modes_propagated = N;
 }
 
+void mark_not_run(LaneResults& out, int from, int N, const KernelConfig& cfg) {
+  const int n = static_cast<int>(out.status.size());
+  if (from >= n) return;
+  const size_t nt = static_cast<size_t>(cfg.tangents), ns = static_cast<size_t>(cfg.strobe), f = from;
+  auto zero = [](auto& v, size_t begin) { std::fill(v.begin() + static_cast<std::ptrdiff_t>(begin), v.end(), 0); };
+  std::fill(out.status.begin() + from, out.status.end(), kLaneNotRun);
+  zero(out.switches, f);
+  zero(out.final_state, f);
+  zero(out.approach, f);
+  zero(out.gap_scale, f);
+  zero(out.final_eta, f * N);
+  zero(out.final_eta_dot, f * N);
+  if (nt == 1) zero(out.lyapunov, f), zero(out.lyapunov_err, f);
+  if (nt > 1) zero(out.tangent, f * nt * 2 * N);
+  zero(out.strobe, f * ns * 2 * N);
+  zero(out.strobe_state, f * ns);
+}
+
 template <class T>
 void collect_lane(LaneBlock<T>& b, int l, int dst, int N, const KernelConfig& cfg, LaneResults& out) {
   const int W = b.W, nt = cfg.tangents, ns = cfg.strobe;

@@ -1,7 +1,9 @@
 // Public interface of the ensemble kernel: lanes in, impacts out.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -99,9 +101,19 @@ void append_results(LaneResults& all, const LaneResults& part);
 /// Calls of the batch event handler (kernels/batch_events.hpp) by run_lanes in this process so far (diagnostic).
 int64_t batch_handler_calls();
 
-/// Advances every lane through transient + record periods from rest (or from `starts`); fills `out`.
-void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
-               Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts = nullptr);
+/// Interruption and progress of one run_lanes call.
+struct RunControl {
+  /// Read before each block of lanes: once true, blocks not yet begun are not run (status kLaneNotRun, no impacts).
+  const std::atomic<bool>* stop = nullptr;
+  /// Called with the lanes finished so far (not always in order), from one thread of the team only.
+  std::function<void(int64_t done)> progress;
+};
+
+/// Advances every lane through transient + record periods from rest (or from `starts`); fills `out`. Returns the
+/// lanes run: all of them, or with `control->stop` set a prefix (later lanes marked kLaneNotRun).
+int64_t run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
+                  Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts = nullptr,
+                  const RunControl* control = nullptr);
 
 /// Targets this CPU can run, Scalar first.
 std::vector<Target> available_targets();

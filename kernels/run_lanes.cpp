@@ -7,6 +7,7 @@
 #include "model/modal_model.hpp"
 #include "model/params.hpp"
 
+#include <omp.h>
 #include <xsimd/xsimd.hpp>
 
 #include <algorithm>
@@ -67,8 +68,8 @@ template <class T> kernel::ExpSincosFn<T> exp_sincos_function(Target t) {
 }
 
 template <class T>
-void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, Target target,
-               LaneResults& out, const std::vector<LaneStart>* starts) {
+int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, Target target,
+                  LaneResults& out, const std::vector<LaneStart>* starts, const RunControl* control) {
   const kernel::KernelModel<T> km = kernel::make_kernel_model<T>(model);
   const kernel::PhaseTable<T> ph(cfg.steps_per_period);
   const int n = static_cast<int>(lanes.size());
@@ -81,14 +82,21 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
   kernel::size_results(out, n, N, cfg);
   const BlockFn<T> batch = block_function<T>(target), scalar = block_function<T>(Target::Scalar);
   const kernel::ExpSincosFn<T> batch_math = exp_sincos_function<T>(target);
+  const std::atomic<bool>* stop = control ? control->stop : nullptr;
+  const bool report = control && control->progress;
+  std::vector<char> ran(blocks, 0);
+  std::atomic<int64_t> done{0};
+  auto first_lane = [&](int blk) { return blk >= full ? full * W + (blk - full) : blk * W; };
   // Full batches first, then the tail one lane at a time on the scalar path.
 #pragma omp parallel
   {
     kernel::LaneBlock<T> b;
+    const bool reporter = report && omp_get_thread_num() == 0;
 #pragma omp for schedule(dynamic, 1)
     for (int blk = 0; blk < blocks; ++blk) {
+      if (stop && stop->load(std::memory_order_relaxed)) continue;
       const bool tail = blk >= full;
-      const int first = tail ? full * W + (blk - full) : blk * W, width = tail ? 1 : W;
+      const int first = first_lane(blk), width = tail ? 1 : W;
       b.init(km, lanes.data() + first, starts ? starts->data() + first : nullptr, width, width, cfg);
       b.exp_sincos = tail ? nullptr : batch_math;
       (tail ? scalar : batch)(km, b, cfg, ph);
@@ -98,23 +106,31 @@ void run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
         per_lane[first + l].assign(begin, begin + b.count[l]);
         kernel::collect_lane(b, l, first + l, N, cfg, out);
       }
+      ran[blk] = 1;
+      const int64_t d = done.fetch_add(width, std::memory_order_relaxed) + width;
+      if (reporter) control->progress(d);
     }
   }
+  // The lanes run: the blocks before the first one not run (all that ran, as blocks are handed out in order).
+  int prefix = 0;
+  while (prefix < blocks && ran[prefix]) ++prefix;
+  const int lanes_run = prefix == blocks ? n : first_lane(prefix);
+  kernel::mark_not_run(out, lanes_run, N, cfg);
+  for (int l = lanes_run; l < n; ++l) per_lane[l].clear();
   out.offsets.assign(n + 1, 0);
   for (int l = 0; l < n; ++l) out.offsets[l + 1] = out.offsets[l] + static_cast<int64_t>(per_lane[l].size());
   out.impacts.clear();
   out.impacts.reserve(out.offsets[n]);
   for (const auto& v : per_lane) out.impacts.insert(out.impacts.end(), v.begin(), v.end());
+  return lanes_run;
 }
 
-void dispatch(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, Precision precision,
-              Target target, LaneResults& out, const std::vector<LaneStart>* starts) {
-  if (precision == Precision::Double)
-    run_typed<double>(model, lanes, cfg, target, out, starts);
-  else if (precision == Precision::Float)
-    run_typed<float>(model, lanes, cfg, target, out, starts);
-  else
-    run_typed<long double>(model, lanes, cfg, target, out, starts);
+int64_t dispatch(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
+                 Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts,
+                 const RunControl* control) {
+  if (precision == Precision::Double) return run_typed<double>(model, lanes, cfg, target, out, starts, control);
+  if (precision == Precision::Float) return run_typed<float>(model, lanes, cfg, target, out, starts, control);
+  return run_typed<long double>(model, lanes, cfg, target, out, starts, control);
 }
 
 // True when every start is 0 in the modes `keep` leaves out (no starts: rest).
@@ -221,8 +237,9 @@ void append_results(LaneResults& all, const LaneResults& part) {
   all.modes_propagated = std::max(all.modes_propagated, part.modes_propagated);
 }
 
-void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
-               Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts) {
+int64_t run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,
+                  Precision precision, Target target, LaneResults& out, const std::vector<LaneStart>* starts,
+                  const RunControl* control) {
   if (starts && starts->size() != lanes.size()) throw std::invalid_argument("run_lanes: one start per lane");
   if (cfg.tangents < 0 || cfg.tangents > 2 * model.modes)
     throw std::invalid_argument("run_lanes: tangents must be in [0, 2N]");
@@ -239,12 +256,13 @@ void run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, cons
     const int m = static_cast<int>(keep.keep[0].size());
     if (m > 0 && m < model.modes && starts_rest_outside(starts, keep, model.modes)) {
       const std::vector<LaneStart> rs = starts ? restrict_starts(*starts, keep) : std::vector<LaneStart>{};
-      dispatch(restrict_modes(model, keep), lanes, cfg, precision, target, out, starts ? &rs : nullptr);
+      const int64_t run = dispatch(restrict_modes(model, keep), lanes, cfg, precision, target, out,
+                                   starts ? &rs : nullptr, control);
       expand_results(out, keep, model.modes, cfg);
-      return;
+      return run;
     }
   }
-  dispatch(model, lanes, cfg, precision, target, out, starts);
+  return dispatch(model, lanes, cfg, precision, target, out, starts, control);
 }
 
 } // namespace vs

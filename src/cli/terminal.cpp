@@ -36,7 +36,8 @@ ProgressBar::ProgressBar(bool quiet, double work_per_item, const char* unit)
     : active_(!quiet && isatty(STDERR_FILENO)), work_per_item_(work_per_item), unit_(unit) {}
 
 void ProgressBar::update(int64_t done, int64_t total, double seconds) {
-  if (!active_ || total <= 0) return;
+  if (!active_ || total <= 0 || (done < total && drawn_ >= 0 && seconds - drawn_ < 0.1)) return;
+  drawn_ = seconds;
   constexpr int kWidth = 30;
   const double frac = static_cast<double>(done) / static_cast<double>(total);
   const int filled = static_cast<int>(frac * kWidth);

@@ -19,13 +19,14 @@ void install_stop_handlers();
 class ProgressBar {
 public:
   ProgressBar(bool quiet, double work_per_item, const char* unit);
-  void update(int64_t done, int64_t total, double seconds); ///< redraws the line
+  void update(int64_t done, int64_t total, double seconds); ///< redraws the line (at most every 0.1 s, and at the end)
   void finish();                                            ///< ends the line
 
 private:
   bool active_;
   double work_per_item_;
   const char* unit_;
+  double drawn_ = -1; ///< seconds of the last redraw
 };
 
 } // namespace vs::cli

@@ -33,17 +33,17 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-// Lanes per kernel call: small enough for prompt progress and interruption, large enough for both threads (CPU)
-// or to fill the GPU.
-constexpr int64_t kChunkLanes = 512, kGpuChunkLanes = int64_t{1} << 20;
+// Lanes per kernel call. The CPU kernel reports progress and stops within a call (RunControl), so a call is bounded
+// only by the memory of its per-lane buffers; the GPU reports after each call, and a call should fill the GPU.
+constexpr int64_t kChunkLanes = 65536, kGpuChunkLanes = int64_t{1} << 20;
 
-// One kernel call on the spec's backend.
-void run_kernel(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec, LaneResults& out,
-                const std::vector<LaneStart>* starts) {
-  if (spec.backend == Backend::Cuda)
-    run_lanes_cuda(model, lanes, spec.kernel, spec.precision, out, starts);
-  else
-    run_lanes(model, lanes, spec.kernel, spec.precision, spec.target, out, starts);
+// One kernel call on the spec's backend; returns the lanes run (a prefix when interrupted).
+int64_t run_kernel(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
+                   LaneResults& out, const std::vector<LaneStart>* starts, const RunControl* control = nullptr) {
+  if (spec.backend != Backend::Cuda)
+    return run_lanes(model, lanes, spec.kernel, spec.precision, spec.target, out, starts, control);
+  run_lanes_cuda(model, lanes, spec.kernel, spec.precision, out, starts);
+  return static_cast<int64_t>(lanes.size());
 }
 
 } // namespace
@@ -133,12 +133,16 @@ SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lane
     std::vector<LaneStart> chunk_starts;
     if (starts) chunk_starts.assign(starts->begin() + first, starts->begin() + last);
     LaneResults part;
-    run_kernel(model, chunk_lanes, spec, part, starts ? &chunk_starts : nullptr);
+    RunControl control{&stop, nullptr};
+    if (progress) control.progress = [&](int64_t done) { progress(first + done, n, elapsed()); };
+    const int64_t ran = run_kernel(model, chunk_lanes, spec, part, starts ? &chunk_starts : nullptr, &control);
     append_results(r.lanes, part);
-    r.lanes_done = last;
-    if (progress) progress(last, n, elapsed());
+    r.lanes_done = first + ran;
+    if (progress) progress(r.lanes_done, n, elapsed());
+    if (ran < last - first) break;
   }
   pad_not_run(r, n, model.modes, spec.kernel);
+  r.complete = r.lanes_done == n;
   r.seconds = elapsed();
   return r;
 }

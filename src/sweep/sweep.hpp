@@ -43,8 +43,8 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 /// turned into A = e0 omega^2), damping and clearance.
 std::vector<LaneSpec> lanes_for(const Params& p, double omega1, const std::vector<double>& omega_star);
 
-/// Runs every lane (from rest, or from `starts`); stops between chunks when `stop` becomes true, keeping what
-/// finished.
+/// Runs every lane (from rest, or from `starts`); when `stop` becomes true it stops before the next block of lanes
+/// (CPU) or kernel call (GPU), keeping the lanes finished before it (a prefix: lanes_done).
 SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
                       const std::atomic<bool>& stop, const ProgressFn& progress,
                       const std::vector<LaneStart>* starts = nullptr);
