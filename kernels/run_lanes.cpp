@@ -256,8 +256,8 @@ int64_t run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
     const int m = static_cast<int>(keep.keep[0].size());
     if (m > 0 && m < model.modes && starts_rest_outside(starts, keep, model.modes)) {
       const std::vector<LaneStart> rs = starts ? restrict_starts(*starts, keep) : std::vector<LaneStart>{};
-      const int64_t run = dispatch(restrict_modes(model, keep), lanes, cfg, precision, target, out,
-                                   starts ? &rs : nullptr, control);
+      const int64_t run =
+          dispatch(restrict_modes(model, keep), lanes, cfg, precision, target, out, starts ? &rs : nullptr, control);
       expand_results(out, keep, model.modes, cfg);
       return run;
     }

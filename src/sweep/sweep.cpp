@@ -38,8 +38,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
 constexpr int64_t kChunkLanes = 65536, kGpuChunkLanes = int64_t{1} << 20;
 
 // One kernel call on the spec's backend; returns the lanes run (a prefix when interrupted).
-int64_t run_kernel(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec,
-                   LaneResults& out, const std::vector<LaneStart>* starts, const RunControl* control = nullptr) {
+int64_t run_kernel(const ModalModel& model, const std::vector<LaneSpec>& lanes, const SweepSpec& spec, LaneResults& out,
+                   const std::vector<LaneStart>* starts, const RunControl* control = nullptr) {
   if (spec.backend != Backend::Cuda)
     return run_lanes(model, lanes, spec.kernel, spec.precision, spec.target, out, starts, control);
   run_lanes_cuda(model, lanes, spec.kernel, spec.precision, out, starts);
