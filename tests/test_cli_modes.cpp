@@ -31,7 +31,7 @@ namespace pt = boost::property_tree;
 struct TableRow {
   int mode = 0;
   double omega_star = 0, hz = 0, gamma = 0, psi = 0;
-  std::string label;
+  std::string label, note; ///< symmetry class; "unexcited" for a mode sweeps leave out
 };
 
 // The parsed table: the header's scales and both states' rows.
@@ -73,7 +73,7 @@ Table parse_table(const std::string& text) {
       std::istringstream row(line);
       TableRow r;
       if (row >> r.mode >> r.omega_star >> r.hz >> r.gamma >> r.psi) {
-        row >> r.label;
+        row >> r.label >> r.note;
         t.state[s].push_back(r);
       }
     }
@@ -211,6 +211,8 @@ TEST(CliModes, DefaultTableMatchesLibrary) {
         EXPECT_EQ(row.gamma, 0) << at;
         EXPECT_EQ(row.psi, 0) << at;
       }
+      // ... and so nothing excites it: it is marked as left out of sweeps, and no symmetric mode is.
+      EXPECT_EQ(row.note, row.label == "antisymmetric" ? "unexcited" : "") << at;
       seen_label[s][row.label == "symmetric" ? 0 : 1] = true;
     }
   }
@@ -266,6 +268,12 @@ TEST(CliModes, JsonMatchesLibrary) {
     expect_same(numbers(st.get_child("omega_rad_s")), ms.state[s].omega, at + "omega_rad_s");
     expect_same(numbers(st.get_child("gamma")), ms.state[s].gamma, at + "gamma");
     expect_same(numbers(st.get_child("psi")), ms.state[s].psi, at + "psi");
+    // The paper set's antisymmetric modes are the ones nothing excites (the class comes from the shapes).
+    const pt::ptree& excited = st.get_child("excited");
+    ASSERT_EQ(excited.size(), n) << at << "excited";
+    for (size_t i = 0; i < n; ++i)
+      EXPECT_EQ(element(excited, i).get_value<bool>(), ms.state[s].symmetry[i] != Symmetry::Antisymmetric)
+          << at << "excited[" << i << "]";
     const double err = number(st, "orthonormality_error");
     EXPECT_GE(err, 0) << at;
     EXPECT_LT(err, 1e-12) << at;

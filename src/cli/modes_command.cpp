@@ -3,6 +3,7 @@
 #include "cli/param_options.hpp"
 #include "io/h5file.hpp"
 #include "io/modal_h5.hpp"
+#include "model/excited_modes.hpp"
 #include "model/modes.hpp"
 #include "model/param_input.hpp"
 
@@ -33,15 +34,26 @@ std::string json_array(const std::vector<double>& v, double scale = 1) {
   return s + "]";
 }
 
+// Per mode of state s: 1 when the excitation can reach it (model/excited_modes.hpp), 0 when a sweep leaves it out.
+std::vector<int> excited_flags(const ModeSubset& keep, int s, int n) {
+  std::vector<int> f(n, 0);
+  for (int i : keep.keep[s]) f[i] = 1;
+  return f;
+}
+
 void print_json(const ModeSet& ms) {
+  const ModeSubset keep = excited_modes(ms.modal());
   std::printf("{\"omega1_rad_s\": %.17g, \"k_b\": %.17g, \"L\": %.17g, \"modes\": %d, \"states\": [", ms.omega1, ms.k_b,
               ms.params.total_length(), ms.params.modes);
   for (int s = 0; s < 2; ++s) {
     const StateModes& st = ms.state[s];
     std::printf(
-        "%s{\"omega_star\": %s, \"omega_rad_s\": %s, \"gamma\": %s, \"psi\": %s, \"orthonormality_error\": %.3g}",
+        "%s{\"omega_star\": %s, \"omega_rad_s\": %s, \"gamma\": %s, \"psi\": %s, \"excited\": [",
         s ? ", " : "", json_array(st.omega, 1 / ms.omega1).c_str(), json_array(st.omega).c_str(),
-        json_array(st.gamma).c_str(), json_array(st.psi).c_str(), ms.orthonormality_error(s));
+        json_array(st.gamma).c_str(), json_array(st.psi).c_str());
+    const std::vector<int> f = excited_flags(keep, s, ms.params.modes);
+    for (size_t i = 0; i < f.size(); ++i) std::printf("%s%s", i ? ", " : "", f[i] ? "true" : "false");
+    std::printf("], \"orthonormality_error\": %.3g}", ms.orthonormality_error(s));
   }
   std::printf("], \"T01\": [");
   for (int p = 0; p < ms.T01.rows(); ++p) {
@@ -58,6 +70,8 @@ const char* symmetry_label(Symmetry s) {
 
 void print_table(const ModeSet& ms) {
   const Params& p = ms.params;
+  const ModeSubset keep = excited_modes(ms.modal());
+  bool any_dropped = false;
   std::printf("omega_1 = %.6f rad/s (%.4f Hz)   k_b = %.6e N/m   L = %.6g m   k = %.6e N/m (k* = %.6g)\n", ms.omega1,
               ms.omega1 / (2 * std::numbers::pi), ms.k_b, p.total_length(), p.contact.k, p.contact.k / ms.k_b);
   for (int s = 0; s < 2; ++s) {
@@ -65,10 +79,17 @@ void print_table(const ModeSet& ms) {
     std::printf("\nstate S%d (%s)   orthonormality error %.2e\n", s, s == 0 ? "free" : "in contact",
                 ms.orthonormality_error(s));
     std::printf("%5s %14s %14s %14s %14s  %s\n", "mode", "omega*", "Hz", "Gamma", "psi", "");
-    for (size_t i = 0; i < st.omega.size(); ++i)
-      std::printf("%5zu %14.8f %14.6f %14.6e %14.6e  %s\n", i + 1, st.omega[i] / ms.omega1,
-                  st.omega[i] / (2 * std::numbers::pi), st.gamma[i], st.psi[i], symmetry_label(st.symmetry[i]));
+    const std::vector<int> f = excited_flags(keep, s, p.modes);
+    for (size_t i = 0; i < st.omega.size(); ++i) {
+      std::printf("%5zu %14.8f %14.6f %14.6e %14.6e  %s%s\n", i + 1, st.omega[i] / ms.omega1,
+                  st.omega[i] / (2 * std::numbers::pi), st.gamma[i], st.psi[i], symmetry_label(st.symmetry[i]),
+                  f[i] ? "" : "  unexcited");
+      any_dropped |= !f[i];
+    }
   }
+  if (any_dropped)
+    std::printf("\nunexcited: Gamma = psi = 0 and no T01 coupling to an excited mode; sweep leaves these modes out "
+                "(--all-modes keeps them)\n");
 }
 
 } // namespace
