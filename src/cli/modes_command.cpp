@@ -47,10 +47,9 @@ void print_json(const ModeSet& ms) {
               ms.params.total_length(), ms.params.modes);
   for (int s = 0; s < 2; ++s) {
     const StateModes& st = ms.state[s];
-    std::printf(
-        "%s{\"omega_star\": %s, \"omega_rad_s\": %s, \"gamma\": %s, \"psi\": %s, \"excited\": [",
-        s ? ", " : "", json_array(st.omega, 1 / ms.omega1).c_str(), json_array(st.omega).c_str(),
-        json_array(st.gamma).c_str(), json_array(st.psi).c_str());
+    std::printf("%s{\"omega_star\": %s, \"omega_rad_s\": %s, \"gamma\": %s, \"psi\": %s, \"excited\": [", s ? ", " : "",
+                json_array(st.omega, 1 / ms.omega1).c_str(), json_array(st.omega).c_str(), json_array(st.gamma).c_str(),
+                json_array(st.psi).c_str());
     const std::vector<int> f = excited_flags(keep, s, ms.params.modes);
     for (size_t i = 0; i < f.size(); ++i) std::printf("%s%s", i ? ", " : "", f[i] ? "true" : "false");
     std::printf("], \"orthonormality_error\": %.3g}", ms.orthonormality_error(s));
