@@ -32,8 +32,9 @@ struct KernelConfig {
   int strobe = 0;   ///< stroboscopic states kept per lane: the last `strobe` period boundaries (period detection)
   bool group_steps = true;  ///< SIMD targets take event-free runs of steps in register groups (false: one by one)
   bool batch_events = true; ///< SIMD blocks handle their flagged lanes in lock step (false: one at a time)
-  /// Without tangents, modes that neither the forcing nor the contact reaches (model/excited_modes.hpp) are not
-  /// propagated when every start is 0 in them: they stay 0, and the results carry them as 0 (false: all N).
+  /// Modes that neither the forcing nor the contact reaches (model/excited_modes.hpp) are not propagated when every
+  /// start is 0 in them and tangents <= 1: they stay 0, and the results carry them as 0; the Benettin vector starts in
+  /// the excited modes, so `lyapunov` is their largest exponent (false: all N, the vector over all of them).
   bool drop_unexcited = true;
 };
 

@@ -251,7 +251,7 @@ int64_t run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
   if (!cpu_has(target)) throw std::runtime_error("instruction set " + target_name(target) + " is not available");
   if (precision == Precision::LongDouble && target != Target::Scalar)
     throw std::invalid_argument("run_lanes: long double runs on the scalar target only");
-  if (cfg.drop_unexcited && cfg.tangents == 0) {
+  if (cfg.drop_unexcited && cfg.tangents <= 1) {
     const ModeSubset keep = excited_modes(model);
     const int m = static_cast<int>(keep.keep[0].size());
     if (m > 0 && m < model.modes && starts_rest_outside(starts, keep, model.modes)) {

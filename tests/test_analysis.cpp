@@ -2,6 +2,7 @@
 // impacts, central finite differences of the full nonlinear stroboscopic map across contacts, the separation
 // of twin trajectories, and the same classes on every instruction set and thread count.
 #include "kernels/kernel_api.hpp"
+#include "model/excited_modes.hpp"
 #include "model/modes.hpp"
 #include "model/params.hpp"
 #include "sweep/analysis.hpp"
@@ -354,16 +355,33 @@ void expect_floquet_matches_finite_differences(const System& s, const std::vecto
     ASSERT_GT(a.period, 0);
     const int p = a.period;
     EXPECT_LT(a.lyapunov, 0);
-    // Benettin's finite-time estimate against the exact exponent.
-    const double ben_err = r.run.lanes.lyapunov_err[l];
-    const double tol = std::max(4 * ben_err, 1e-3);
-    EXPECT_NEAR(a.lyapunov_benettin, a.lyapunov, tol) << "Benettin error estimate " << ben_err;
     // The monodromy over p periods against central differences of the p-period stroboscopic map.
     const LaneStart start = final_start(r.run.lanes, l, n);
     const Eigen::MatrixXd M = monodromy(s.model, r.lanes[l], start, p, r.spec.kernel);
     const Eigen::MatrixXd F = finite_difference_map(s.model, r.lanes[l], start, p, 1e-5, start.state);
     const double err = relative_error(M, F);
     EXPECT_LT(err, 1e-6);
+    // The map splits into the excited modes and the others, which neither reach nor feel them; Benettin's
+    // finite-time estimate (one vector in the excited modes) against the excited block's exact exponent.
+    const std::vector<int>& kept = excited_modes(s.model).keep[start.state];
+    std::vector<int> rows;
+    for (int i : kept) rows.push_back(i);
+    for (int i : kept) rows.push_back(n + i);
+    Eigen::MatrixXd Fk(rows.size(), rows.size());
+    double cross = 0;
+    for (int i = 0; i < 2 * n; ++i)
+      for (int j = 0; j < 2 * n; ++j) {
+        const bool ri = std::find(rows.begin(), rows.end(), i) != rows.end();
+        const bool rj = std::find(rows.begin(), rows.end(), j) != rows.end();
+        if (ri != rj) cross = std::max(cross, std::abs(F(i, j)));
+      }
+    for (size_t i = 0; i < rows.size(); ++i)
+      for (size_t j = 0; j < rows.size(); ++j) Fk(i, j) = F(rows[i], rows[j]);
+    EXPECT_LT(cross, 1e-8 * F.cwiseAbs().maxCoeff()) << "excited and unexcited modes coupled";
+    const double lambda_k = std::log(std::abs(top_eigenvalue(Fk))) / (p * period_star(omega[l]));
+    const double ben_err = r.run.lanes.lyapunov_err[l];
+    const double tol = std::max(4 * ben_err, 1e-3);
+    EXPECT_NEAR(a.lyapunov_benettin, lambda_k, tol) << "Benettin error estimate " << ben_err;
     const std::complex<double> mu_m = top_eigenvalue(M), mu_f = top_eigenvalue(F);
     const double lambda_f = std::log(std::abs(mu_f)) / (p * period_star(omega[l]));
     EXPECT_NEAR(std::abs(mu_m), std::abs(mu_f), 1e-6);
@@ -371,10 +389,10 @@ void expect_floquet_matches_finite_differences(const System& s, const std::vecto
     EXPECT_NEAR(mu_m.real(), mu_f.real(), 1e-4);
     EXPECT_NEAR(std::abs(a.floquet_arg), std::abs(std::arg(mu_f)), 1e-3);
     EXPECT_NEAR(a.lyapunov, lambda_f, 1e-6);
-    std::printf("[floquet] omega* %.4f P-%d: |mu| %.10f (fd %.10f) arg %.4f, lyapunov %.6f, Benettin %.6f +- %.2g, "
-                "|M - FD| / |M| %.1e\n",
-                omega[l], p, std::abs(mu_m), std::abs(mu_f), a.floquet_arg, a.lyapunov, a.lyapunov_benettin, ben_err,
-                err);
+    std::printf("[floquet] omega* %.4f P-%d: |mu| %.10f (fd %.10f) arg %.4f, lyapunov %.6f (excited modes %.6f), "
+                "Benettin %.6f +- %.2g, |M - FD| / |M| %.1e\n",
+                omega[l], p, std::abs(mu_m), std::abs(mu_f), a.floquet_arg, a.lyapunov, lambda_k, a.lyapunov_benettin,
+                ben_err, err);
   }
 }
 

@@ -140,8 +140,9 @@ TEST(DroppedRun, MatchesTheAllModesRunOnEveryTarget) {
     }
 }
 
-// A start that is not at rest in a dropped mode, or tangent vectors, keep every mode: the run is the all-modes run.
-// A start at rest in the dropped modes only still drops them, and matches the all-modes run from that start.
+// A start that is not at rest in a dropped mode, or a tangent matrix, keeps every mode: the run is the all-modes
+// run. A start at rest in the dropped modes only still drops them, and matches the all-modes run from that start; so
+// does one Benettin vector (it starts in the excited modes).
 TEST(DroppedRun, KeepsEveryModeWhenAStartOrATangentReachesIt) {
   const ModalModel model = solve_modes(paper_with(8)).modal();
   const std::vector<LaneSpec> lanes = lanes_of(model);
@@ -172,11 +173,14 @@ TEST(DroppedRun, KeepsEveryModeWhenAStartOrATangentReachesIt) {
   for (size_t k = 0; k < c.impacts.size(); ++k)
     EXPECT_NEAR(c.impacts[k].impulse_star, d.impacts[k].impulse_star, 1e-12 * std::abs(d.impacts[k].impulse_star));
 
-  KernelConfig tangent = config(true);
-  tangent.tangents = 1;
-  LaneResults e;
-  run_lanes(model, lanes, tangent, Precision::Double, t, e);
-  EXPECT_EQ(e.modes_propagated, 8);
+  KernelConfig benettin = config(true), matrix = config(true);
+  benettin.tangents = 1;
+  matrix.tangents = 2;
+  LaneResults e, f;
+  run_lanes(model, lanes, benettin, Precision::Double, t, e);
+  run_lanes(model, lanes, matrix, Precision::Double, t, f);
+  EXPECT_EQ(e.modes_propagated, 4);
+  EXPECT_EQ(f.modes_propagated, 8);
 }
 
 } // namespace
