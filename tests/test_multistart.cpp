@@ -110,9 +110,24 @@ TEST(CliMap, CellsEqualTheRowSweeps) {
       EXPECT_EQ(lyap(row, c), a[c].lyapunov) << row << " " << c;
     }
   }
+  for (int32_t m : h.read_vector<int32_t>("/modes_propagated", 3)) EXPECT_EQ(m, 4); // damping keeps the symmetry
   const RunResult bad = run_cli({"map", "--x", "omega:1:2:3", "--y", "beam2.h:1:2:3", "--out", dir.file("b.h5")});
   EXPECT_EQ(bad.exit_code, 2) << bad;
   EXPECT_NE(bad.err.find("beam2.h"), std::string::npos);
+}
+
+// Moving the stop along the body breaks the symmetry the unexcited modes rest on: only the row with the stop at the
+// centre drops them.
+TEST(CliMap, OnlyTheCentredStopDropsModes) {
+  ScratchDir dir;
+  const double half = paper2007().body.Lm / 2;
+  const std::string y = "contact.a:" + std::to_string(0.5 * half) + ":" + std::to_string(1.5 * half) + ":3";
+  const RunResult r = run_cli({"map", "--x", "omega:1.3:2.4:3", "--y", y, "--transient", "50", "--record", "20",
+                               "--out", dir.file("m.h5"), "--quiet"});
+  ASSERT_TRUE(r.ok()) << r;
+  H5Reader h(dir.file("m.h5"));
+  EXPECT_NEAR(h.read_vector<double>("/y", 3)[1], half, 1e-12 * half);
+  EXPECT_EQ(h.read_vector<int32_t>("/modes_propagated", 3), (std::vector<int32_t>{8, 4, 8}));
 }
 
 } // namespace

@@ -106,6 +106,7 @@ Command add_map_command(CLI::App& app) {
             const size_t nx = x.values.size(), ny = y.values.size();
             std::vector<int32_t> period(nx * ny, 0), impacts(nx * ny, 0), code(nx * ny, kLabelFailed);
             std::vector<double> lyap(nx * ny, 0), imax(nx * ny, 0), fmax(nx * ny, 0);
+            std::vector<int32_t> modes_propagated(ny, 0);
             install_stop_handlers();
             ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
             ModalSource src = opt->run.modal(p);
@@ -116,6 +117,7 @@ Command add_map_command(CLI::App& app) {
               const std::atomic<bool> never{false};
               const SweepResult res = run_sweep(src.model, lanes, spec, never, nullptr);
               const std::vector<LaneAnalysis> a = analyze_lanes(src.model, lanes, spec, res, opt->analysis);
+              modes_propagated[r] = res.lanes.modes_propagated;
               for (size_t c = 0; c < nx; ++c) {
                 const size_t at = r * nx + c;
                 period[at] = a[c].period;
@@ -139,6 +141,7 @@ Command add_map_command(CLI::App& app) {
             w.write_matrix("/lyapunov_max", std::span<const double>(lyap), ny, nx);
             w.write_matrix("/floquet_max", std::span<const double>(fmax), ny, nx);
             w.write_matrix("/impulse_max", std::span<const double>(imax), ny, nx);
+            w.write_vector("/modes_propagated", std::span<const int32_t>(modes_propagated));
             w.set_string_attr("/", "x_key", "omega_star");
             w.set_string_attr("/", "y_key", y.key);
             w.set_int_attr("/", "rows_done", static_cast<int64_t>(rows_done));
