@@ -361,8 +361,9 @@ void expect_floquet_matches_finite_differences(const System& s, const std::vecto
     const Eigen::MatrixXd F = finite_difference_map(s.model, r.lanes[l], start, p, 1e-5, start.state);
     const double err = relative_error(M, F);
     EXPECT_LT(err, 1e-6);
-    // The map splits into the excited modes and the others, which neither reach nor feel them; Benettin's
-    // finite-time estimate (one vector in the excited modes) against the excited block's exact exponent.
+    // The map splits into the excited modes and the others, which neither reach nor feel them. The analysis reports
+    // the excited block (docs/analysis.md): its multipliers and Benettin's finite-time estimate (one vector in the
+    // excited modes) against that block of the finite-difference map.
     const std::vector<int>& kept = excited_modes(s.model).keep[start.state];
     std::vector<int> rows;
     for (int i : kept) rows.push_back(i);
@@ -378,21 +379,22 @@ void expect_floquet_matches_finite_differences(const System& s, const std::vecto
     for (size_t i = 0; i < rows.size(); ++i)
       for (size_t j = 0; j < rows.size(); ++j) Fk(i, j) = F(rows[i], rows[j]);
     EXPECT_LT(cross, 1e-8 * F.cwiseAbs().maxCoeff()) << "excited and unexcited modes coupled";
-    const double lambda_k = std::log(std::abs(top_eigenvalue(Fk))) / (p * period_star(omega[l]));
+    const std::complex<double> mu_k = top_eigenvalue(Fk);
+    const double lambda_k = std::log(std::abs(mu_k)) / (p * period_star(omega[l]));
     const double ben_err = r.run.lanes.lyapunov_err[l];
     const double tol = std::max(4 * ben_err, 1e-3);
     EXPECT_NEAR(a.lyapunov_benettin, lambda_k, tol) << "Benettin error estimate " << ben_err;
+    EXPECT_NEAR(a.floquet_max, std::abs(mu_k), 1e-6);
+    EXPECT_NEAR(std::abs(a.floquet_arg), std::abs(std::arg(mu_k)), 1e-3);
+    EXPECT_NEAR(a.lyapunov, lambda_k, 1e-6);
+    // The full monodromy (all N modes, library function) against the full map.
     const std::complex<double> mu_m = top_eigenvalue(M), mu_f = top_eigenvalue(F);
-    const double lambda_f = std::log(std::abs(mu_f)) / (p * period_star(omega[l]));
     EXPECT_NEAR(std::abs(mu_m), std::abs(mu_f), 1e-6);
-    EXPECT_NEAR(a.floquet_max, std::abs(mu_f), 1e-6);
     EXPECT_NEAR(mu_m.real(), mu_f.real(), 1e-4);
-    EXPECT_NEAR(std::abs(a.floquet_arg), std::abs(std::arg(mu_f)), 1e-3);
-    EXPECT_NEAR(a.lyapunov, lambda_f, 1e-6);
-    std::printf("[floquet] omega* %.4f P-%d: |mu| %.10f (fd %.10f) arg %.4f, lyapunov %.6f (excited modes %.6f), "
-                "Benettin %.6f +- %.2g, |M - FD| / |M| %.1e\n",
-                omega[l], p, std::abs(mu_m), std::abs(mu_f), a.floquet_arg, a.lyapunov, lambda_k, a.lyapunov_benettin,
-                ben_err, err);
+    std::printf("[floquet] omega* %.4f P-%d: |mu| excited %.10f (fd %.10f), all modes %.10f (fd %.10f), arg %.4f, "
+                "lyapunov %.6f, Benettin %.6f +- %.2g, |M - FD| / |M| %.1e\n",
+                omega[l], p, a.floquet_max, std::abs(mu_k), std::abs(mu_m), std::abs(mu_f), a.floquet_arg, a.lyapunov,
+                a.lyapunov_benettin, ben_err, err);
   }
 }
 

@@ -1,5 +1,8 @@
 #include "sweep/analysis.hpp"
 
+#include "kernels/mode_restriction.hpp"
+#include "model/excited_modes.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -132,7 +135,11 @@ std::vector<LaneAnalysis> analyze_lanes(const ModalModel& model, const std::vect
     }
     la.label = label_text(la.label_code, la.period, la.impacts_per_cycle);
   }
-  // Floquet pass: the exact monodromy over p periods from each periodic lane's final state.
+  // Floquet pass: the exact monodromy over p periods from each periodic lane's final state; of the excited modes
+  // where the main pass left the others out (docs/analysis.md), of all N otherwise.
+  const ModeSubset keep = excited_modes(model);
+  const int kept = static_cast<int>(keep.keep[0].size());
+  const ModalModel excited = restrict_modes(model, keep);
   for (const auto& [p, ids] : by_period) {
     std::vector<LaneSpec> sub;
     std::vector<LaneStart> starts;
@@ -146,17 +153,24 @@ std::vector<LaneAnalysis> analyze_lanes(const ModalModel& model, const std::vect
                        run.lanes.final_eta_dot.begin() + static_cast<int64_t>(l + 1) * N);
       starts.push_back(std::move(s));
     }
+    const bool drop = spec.kernel.drop_unexcited && kept > 0 && kept < N && starts_rest_outside(&starts, keep, N);
+    const int m = drop ? kept : N;
     KernelConfig cfg = spec.kernel;
     cfg.transient = 0;
     cfg.record = p;
-    cfg.tangents = 2 * N;
+    cfg.tangents = 2 * m;
     cfg.strobe = 0;
     LaneResults r;
-    run_lanes(model, sub, cfg, Precision::Double, spec.target, r, &starts);
+    if (drop) {
+      const std::vector<LaneStart> rs = restrict_starts(starts, keep);
+      run_lanes(excited, sub, cfg, Precision::Double, spec.target, r, &rs);
+    } else {
+      run_lanes(model, sub, cfg, Precision::Double, spec.target, r, &starts);
+    }
     for (size_t k = 0; k < ids.size(); ++k) {
-      Eigen::MatrixXd M(2 * N, 2 * N);
-      for (int j = 0; j < 2 * N; ++j)
-        for (int i = 0; i < 2 * N; ++i) M(i, j) = r.tangent[(k * 2 * N + j) * 2 * N + i];
+      Eigen::MatrixXd M(2 * m, 2 * m);
+      for (int j = 0; j < 2 * m; ++j)
+        for (int i = 0; i < 2 * m; ++i) M(i, j) = r.tangent[(k * 2 * m + j) * 2 * m + i];
       LaneAnalysis& la = out[ids[k]];
       if (!M.allFinite() || r.status[k] != kLaneOk) continue;
       const Eigen::VectorXcd mu = Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
