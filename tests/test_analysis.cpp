@@ -64,12 +64,13 @@ struct Analyzed {
 
 // An analyzed sweep, as `vibrosweep sweep --analyze` runs it; every lane must run to the end.
 Analyzed analyze(const System& s, const std::vector<double>& omega, int transient, int record,
-                 Target target = Target::Best, int threads = 0) {
+                 Target target = Target::Best, int threads = 0, bool drop_unexcited = true) {
   Analyzed r;
   const AnalysisConfig ac;
   r.spec.omega_star = omega;
   r.spec.kernel.transient = transient;
   r.spec.kernel.record = record;
+  r.spec.kernel.drop_unexcited = drop_unexcited;
   r.spec.kernel = analysis_kernel(r.spec.kernel, ac);
   r.spec.target = target;
   r.spec.threads = threads;
@@ -349,6 +350,7 @@ void expect_floquet_matches_finite_differences(const System& s, const std::vecto
                                                int record) {
   const int n = s.model.modes;
   const Analyzed r = analyze(s, omega, transient, record);
+  const Analyzed all = analyze(s, omega, transient, record, Target::Best, 0, false); // --all-modes
   for (size_t l = 0; l < omega.size(); ++l) {
     const LaneAnalysis& a = r.a[l];
     SCOPED_TRACE(testing::Message() << "omega* = " << omega[l] << ": " << a.label);
@@ -387,10 +389,13 @@ void expect_floquet_matches_finite_differences(const System& s, const std::vecto
     EXPECT_NEAR(a.floquet_max, std::abs(mu_k), 1e-6);
     EXPECT_NEAR(std::abs(a.floquet_arg), std::abs(std::arg(mu_k)), 1e-3);
     EXPECT_NEAR(a.lyapunov, lambda_k, 1e-6);
-    // The full monodromy (all N modes, library function) against the full map.
+    // The full monodromy (all N modes, library function) against the full map, and so the analysis of all N.
     const std::complex<double> mu_m = top_eigenvalue(M), mu_f = top_eigenvalue(F);
     EXPECT_NEAR(std::abs(mu_m), std::abs(mu_f), 1e-6);
     EXPECT_NEAR(mu_m.real(), mu_f.real(), 1e-4);
+    EXPECT_EQ(all.a[l].period, p);
+    EXPECT_NEAR(all.a[l].floquet_max, std::abs(mu_f), 1e-6);
+    EXPECT_NEAR(all.a[l].lyapunov, std::log(std::abs(mu_f)) / (p * period_star(omega[l])), 1e-6);
     std::printf("[floquet] omega* %.4f P-%d: |mu| excited %.10f (fd %.10f), all modes %.10f (fd %.10f), arg %.4f, "
                 "lyapunov %.6f, Benettin %.6f +- %.2g, |M - FD| / |M| %.1e\n",
                 omega[l], p, a.floquet_max, std::abs(mu_k), std::abs(mu_m), std::abs(mu_f), a.floquet_arg, a.lyapunov,
