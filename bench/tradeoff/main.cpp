@@ -65,7 +65,7 @@ public:
   explicit Study(const Options& o) : o_(o), model_(paper_model(o.modes)), lanes_(paper_lanes(model_, o.lanes)) {
     cfg_.transient = o.transient;
     cfg_.record = o.record;
-    cfg_.drop_unexcited = false; // every point at its N, like the Odeint points
+    cfg_.drop_unexcited = false; // every point at its N, like the Odeint points (but those of knob "unexcited")
   }
 
   // Selects the lanes, runs the references, times every point in interleaved rounds and measures its error;
@@ -82,6 +82,11 @@ public:
     jobs.push_back(kernel_job("precision", best, best, cfg_, Precision::Double, Target::Best));
     const std::string flt = "float " + target_name(best_target());
     jobs.push_back(kernel_job("precision", flt, flt, cfg_, Precision::Float, Target::Best));
+    // The default of a user's sweep: the same N with the modes nothing excites left out (exact).
+    KernelConfig dropped = cfg_;
+    dropped.drop_unexcited = true;
+    jobs.push_back(kernel_job("unexcited", best, best, dropped, Precision::Double, Target::Best));
+    jobs.push_back(kernel_job("unexcited", flt, flt, dropped, Precision::Float, Target::Best));
     for (int n : {2, 4, 6, 8, 12, 16, 24, 32}) {
       if (n >= o_.converged) break;
       const ModalModel& m = paper_model(n);
