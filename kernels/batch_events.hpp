@@ -40,15 +40,22 @@ template <class T> struct BatchEventBuffers {
 namespace detail {
 
 /// Where a lane of the batch handler stands.
-enum class LanePhase : int8_t { Idle, Search, Root, Switch };
+enum class LanePhase : int8_t { Idle, Search, Root };
 
-/// One lane's progress through its event step in the batch handler.
-template <class T> struct LaneTask {
-  Sample<T> f0, f1, lo, hi; ///< f at the origin and at the step end; the root bracket
-  T len = 0, t = 0;         ///< initial bracket length; the next evaluation's offset
-  int it = 0, events = 0;   ///< Halley iterations; switches so far in the step
-  bool moved = false;
-  LanePhase phase = LanePhase::Idle;
+/// f, f', f'' of every lane of a block at one offset each, as rows [lane].
+template <class T, int W> struct SampleRows {
+  alignas(64) T s[W] = {}, f[W] = {}, d[W] = {}, dd[W] = {};
+  Sample<T> at(int l) const { return {s[l], f[l], d[l], dd[l]}; }
+};
+
+/// Every lane's progress through its event step in the batch handler, as rows [lane].
+template <class T, int W> struct LaneTasks {
+  SampleRows<T, W> f0, f1, lo, hi;      ///< f at the origin and at the step end; the root bracket
+  alignas(64) T len[W] = {}, t[W] = {}; ///< initial bracket length; the next evaluation's offset
+  alignas(64) T it[W] = {};             ///< Halley iterations (whole numbers)
+  int events[W] = {};                   ///< switches so far in the step
+  bool moved[W] = {};
+  LanePhase phase[W] = {};
 };
 
 /// SIMD arithmetic on the lanes of one block, and the selections between the two states' per-lane tables.
@@ -274,28 +281,166 @@ void taylor_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* 
   }
 }
 
+// std::min and std::max of every slot (b < a ? b : a and a < b ? b : a, NaN operands included).
+template <class B> B min_of(const B& a, const B& b) {
+  return xsimd::select(b < a, b, a);
+}
+template <class B> B max_of(const B& a, const B& b) {
+  return xsimd::select(a < b, b, a);
+}
+
+/// One Sample per slot.
+template <class T, class Arch> struct SampleBatch {
+  using B = xsimd::batch<T, Arch>;
+  B s, f, d, dd;
+  template <int W> static SampleBatch load(const SampleRows<T, W>& r) {
+    return {B::load_aligned(r.s), B::load_aligned(r.f), B::load_aligned(r.d), B::load_aligned(r.dd)};
+  }
+  /// This sample into the slots of `r` where `m`.
+  template <int W> void store(SampleRows<T, W>& r, const xsimd::batch_bool<T, Arch>& m) const {
+    xsimd::select(m, s, B::load_aligned(r.s)).store_aligned(r.s);
+    xsimd::select(m, f, B::load_aligned(r.f)).store_aligned(r.f);
+    xsimd::select(m, d, B::load_aligned(r.d)).store_aligned(r.d);
+    xsimd::select(m, dd, B::load_aligned(r.dd)).store_aligned(r.dd);
+  }
+};
+
+// GCC 12 warns about the deliberately undefined pass-through operand of its own AVX-512 sqrt intrinsic.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// excluded (kernels/lane_event_code.hpp) of every slot, in the same operations.
+template <class T, class Arch>
+xsimd::batch_bool<T, Arch> excluded_slots(const SampleBatch<T, Arch>& a, const SampleBatch<T, Arch>& b,
+                                          const xsimd::batch<T, Arch>& M, const xsimd::batch<T, Arch>& noise) {
+  using B = xsimd::batch<T, Arch>;
+  const B zero(T(0));
+  auto reach = [&](B f, const B& slope) {
+    f = min_of(f - noise, zero);
+    const B disc = xsimd::sqrt(slope * slope - B(T(2)) * M * f);
+    const auto down = slope <= zero;
+    return xsimd::select(down, disc - slope, B(T(-2)) * f) / xsimd::select(down, M, slope + disc);
+  };
+  return reach(a.f, a.d) + reach(b.f, -b.d) > b.s - a.s;
+}
+
+// cubic_max (kernels/lane_event_code.hpp) of every slot, in the same operations.
+template <class T, class Arch>
+xsimd::batch<T, Arch> cubic_max_slots(const xsimd::batch<T, Arch>& c0, const xsimd::batch<T, Arch>& c1,
+                                      const xsimd::batch<T, Arch>& c2, const xsimd::batch<T, Arch>& c3,
+                                      const xsimd::batch<T, Arch>& len) {
+  using B = xsimd::batch<T, Arch>;
+  auto p = [&](const B& t) { return c0 + t * (c1 + t * (c2 + t * c3)); };
+  const B zero(T(0));
+  B best = max_of(c0, p(len));
+  const B disc = c2 * c2 - B(T(3)) * c3 * c1, sq = xsimd::sqrt(disc);
+  const auto cubic = c3 > zero, neg = c2 < zero;
+  const B num = xsimd::select(cubic, xsimd::select(neg, c1, -(c2 + sq)), -c1);
+  const B den = xsimd::select(cubic, xsimd::select(neg, sq - c2, B(T(3)) * c3), B(T(2)) * c2);
+  const B t = xsimd::select((cubic && disc > zero) || (!cubic && neg), num / den, B(T(-1)));
+  return xsimd::select(t > zero && t < len, max_of(best, p(t)), best);
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+// classify_interval (last = false) of every slot's interval [u, w] with lane limits (search_limits): the slots
+// whose interval has a root to locate into `root`, those clear of crossings into `clear` (the rest: Split).
+template <class T, class Arch>
+void classify_slots(const LaneView<T>& b, const SampleBatch<T, Arch>& u, const SampleBatch<T, Arch>& w,
+                    xsimd::batch_bool<T, Arch>& root, xsimd::batch_bool<T, Arch>& clear) {
+  using B = xsimd::batch<T, Arch>;
+  const B zero(T(0)), two(T(2)), eps(std::numeric_limits<T>::epsilon());
+  const B M = max_of(B::load_aligned(b.curvature), B(std::numeric_limits<T>::min())), J = B::load_aligned(b.jerk);
+  const B noise = B::load_aligned(b.noise), min_width = B::load_aligned(b.h) * B(T(64)) * eps;
+  const B len = w.s - u.s, half = len / two;
+  const auto narrow = len <= min_width;
+  // Root side: monotone, or single_crossing.
+  const auto monotone = u.d > zero && w.d > zero && u.d + w.d > M * len;
+  const auto rising = min_of(u.d, u.d + half * (u.dd - J * half / two)) > zero &&
+                      min_of(w.d, w.d - half * (w.dd + J * half / two)) > zero;
+  const auto convex = u.dd - J * half > zero && w.dd - J * half > zero;
+  // Clear side: excluded, or excluded_cubic.
+  const B j6 = J / B(T(6));
+  const auto cubic = cubic_max_slots<T, Arch>(u.f - noise, u.d, u.dd / two, j6, half) < zero &&
+                     cubic_max_slots<T, Arch>(w.f - noise, -w.d, w.dd / two, j6, half) < zero;
+  const auto empty = len <= zero, above = w.f > noise;
+  root = !empty && above && (monotone || rising || convex || narrow);
+  clear = empty || (!above && (excluded_slots(u, w, M, noise) || cubic || narrow));
+}
+
+// bracket_guard (kernels/lane_event_code.hpp) of every slot's t in its bracket (lo, hi).
+template <class T, class Arch>
+xsimd::batch<T, Arch> bracket_guard_slots(xsimd::batch<T, Arch> t, const SampleBatch<T, Arch>& lo,
+                                          const SampleBatch<T, Arch>& hi) {
+  using B = xsimd::batch<T, Arch>;
+  const B width = hi.s - lo.s;
+  t = xsimd::select(!(t > lo.s && t < hi.s), lo.s - lo.f * width / (hi.f - lo.f), t);
+  return xsimd::select(!(t > lo.s && t < hi.s), lo.s + width / B(T(2)), t);
+}
+
+/// What halley_step decided for every slot, as masks.
+template <class T, class Arch> struct HalleySlots {
+  xsimd::batch_bool<T, Arch> next, taylor; ///< Halley::Next, Halley::DoneTaylor (the rest: Halley::Done)
+};
+
+// halley_step (kernels/lane_event_code.hpp) of the slots in `act` after the exact sample p at their t: the brackets
+// (lo, hi), t and the iteration counts `it` updated there; `step` gets the Taylor step of the DoneTaylor slots, 0
+// elsewhere.
+template <class T, class Arch, int W>
+HalleySlots<T, Arch> halley_slots(LaneTasks<T, W>& tk, const BatchEventBuffers<T>& z, const LaneView<T>& b,
+                                  const xsimd::batch_bool<T, Arch>& act, T* step) {
+  using B = xsimd::batch<T, Arch>;
+  using S = SampleBatch<T, Arch>;
+  const B zero(T(0)), two(T(2)), eps(std::numeric_limits<T>::epsilon()), h = B::load_aligned(b.h);
+  const B tol = b.root_tolerance > 0 ? h * B(static_cast<T>(b.root_tolerance)) : h * B(T(4)) * eps;
+  const B t = B::load_aligned(tk.t), it = B::load_aligned(tk.it);
+  const S p{t, B::load_aligned(z.f), B::load_aligned(z.d), B::load_aligned(z.dd)};
+  const auto moving = act && p.f != zero; // p.f == 0: Done, the bracket kept
+  const auto up = p.f > zero;
+  p.store(tk.hi, moving && up);
+  p.store(tk.lo, moving && !up);
+  const S lo = S::load(tk.lo), hi = S::load(tk.hi);
+  const B den = two * p.d * p.d - p.f * p.dd;
+  const auto halley = den > zero, newton = p.d > zero;
+  const B next = xsimd::select(halley || newton,
+                               t - xsimd::select(halley, two * p.f * p.d, p.f) / xsimd::select(halley, den, p.d), t);
+  const B s = next - t;
+  const auto done = !moving || xsimd::abs(s) <= tol || hi.s - lo.s <= tol || it == B(T(99));
+  const auto go = act && !done; // t moves to the next iterate
+  const auto taylor = go && xsimd::abs(s) <= B(T(1e-5)) * B::load_aligned(tk.len) && next > lo.s && next < hi.s;
+  xsimd::select(go, next, t).store_aligned(tk.t);
+  xsimd::select(act, it + B(T(1)), it).store_aligned(tk.it);
+  xsimd::select(taylor, s, zero).store_aligned(step);
+  return {go && !taylor, taylor};
+}
+
 // hermite_root of the bracket (lo, hi) of every lane with act[l], into its task's t: the same Newton iteration on
 // the quintic, lane by lane in SIMD slots (each lane's iterates and stopping point as in the per-lane code).
-template <class T, class Arch> void hermite_lanes(LaneTask<T>* task, const bool* act) {
+template <class T, class Arch, int W>
+void hermite_lanes(LaneTasks<T, W>& tk, const typename LaneMath<T, Arch>::M& act) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   using M = typename L::M;
-  constexpr int W = L::W;
-  alignas(64) T as[W], af[W], ad[W], add[W], bs[W], bf[W], bd[W], bdd[W], fin[W];
-  for (int l = 0; l < W; ++l) {
-    const Sample<T> a = act[l] ? task[l].lo : Sample<T>{0, -1, 1, 0}, b = act[l] ? task[l].hi : Sample<T>{1, 1, 1, 0};
-    as[l] = a.s, af[l] = a.f, ad[l] = a.d, add[l] = a.dd, bs[l] = b.s, bf[l] = b.f, bd[l] = b.d, bdd[l] = b.dd;
-    fin[l] = act[l] ? T(0) : T(1);
-  }
-  const B a_s = L::load(as), len = L::load(bs) - a_s, two(T(2)), half_div(T(2));
-  const B f0 = L::load(af), d0 = L::load(ad) * len, c0 = L::load(add) * len * len / half_div;
-  const B f1 = L::load(bf), d1 = L::load(bd) * len, c1 = L::load(bdd) * len * len / half_div;
+  using S = SampleBatch<T, Arch>;
+  const S lo_s = S::load(tk.lo), hi_s = S::load(tk.hi);
+  const B zero(T(0)), one(T(1));
+  const S a{xsimd::select(act, lo_s.s, zero), xsimd::select(act, lo_s.f, -one), xsimd::select(act, lo_s.d, one),
+            xsimd::select(act, lo_s.dd, zero)};
+  const S b{xsimd::select(act, hi_s.s, one), xsimd::select(act, hi_s.f, one), xsimd::select(act, hi_s.d, one),
+            xsimd::select(act, hi_s.dd, zero)};
+  const B a_s = a.s, len = b.s - a_s, two(T(2)), half_div(T(2));
+  const B f0 = a.f, d0 = a.d * len, c0 = a.dd * len * len / half_div;
+  const B f1 = b.f, d1 = b.d * len, c1 = b.dd * len * len / half_div;
   const B r0 = f1 - f0 - d0 - c0, r1 = d1 - d0 - two * c0, r2 = two * c1 - two * c0;
   const B k3 = B(T(10)) * r0 - B(T(4)) * r1 + r2 / two, k4 = B(T(-15)) * r0 + B(T(7)) * r1 - r2;
   const B k5 = B(T(6)) * r0 - B(T(3)) * r1 + r2 / two;
   const B eps4(4 * std::numeric_limits<T>::epsilon()), three(T(3)), four(T(4)), five(T(5));
   B lo(T(0)), hi(T(1)), u = f0 / (f0 - f1), root(T(0));
-  M done = L::load(fin) > B(T(0.5));
+  M done = !act;
   for (int it = 0; it < 60 && !xsimd::all(done); ++it) {
     const B p = f0 + u * (d0 + u * (c0 + u * (k3 + u * (k4 + u * k5))));
     const B dp = d0 + u * (two * c0 + u * (three * k3 + u * (four * k4 + u * five * k5)));
@@ -309,11 +454,8 @@ template <class T, class Arch> void hermite_lanes(LaneTask<T>* task, const bool*
     next = xsimd::select(!(next > lo && next < hi), (lo + hi) / two, next);
     u = xsimd::select(done, u, next);
   }
-  root = xsimd::select(done && !(L::load(fin) > B(T(0.5))), root, a_s + len * u);
-  alignas(64) T out[W];
-  L::store(out, root);
-  for (int l = 0; l < W; ++l)
-    if (act[l]) task[l].t = out[l];
+  root = xsimd::select(done && act, root, a_s + len * u);
+  xsimd::select(act, root, L::load(tk.t)).store_aligned(tk.t);
 }
 
 // enter_state (without the bound refresh) of every lane with sw[l] into the other state: the current tables
@@ -444,100 +586,106 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     L::store(z.ox + i, L::load(xr + i)), L::store(z.ov + i, L::load(vr + i));
     L::store(z.ex + i, L::load(xw + i)), L::store(z.ev + i, L::load(vw + i));
   }
-  LaneTask<T> task[W];
+  using S = SampleBatch<T, Arch>;
+  using M = typename L::M;
+  LaneTasks<T, W> tk;
   bool root[W];
   int32_t written[W] = {}; // lanes that switched and completed: their step-end state (ex, ev) goes to the write buffer
   for (int l = 0; l < W; ++l) {
     z.os[l] = 0, z.sp[l] = sk, z.cp[l] = ck;
-    if (flagged[l] && lane_step_admissible(b, l)) task[l].phase = LanePhase::Search;
+    if (flagged[l] && lane_step_admissible(b, l)) tk.phase[l] = LanePhase::Search;
   }
-  auto samples = [&](int l, T s) { return Sample<T>{s, z.f[l], z.d[l], z.dd[l]}; };
+  // Samples of every lane at offsets s from the last at_origin_lanes or evaluate_lanes.
+  auto sampled = [&](const B& s) { return S{s, L::load(z.f), L::load(z.d), L::load(z.dd)}; };
+  const M all(true);
+  const B zero(T(0)), h = L::load(b.h);
   at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, B(sk), B(ck));
-  for (int l = 0; l < W; ++l) task[l].f0 = samples(l, 0);
+  sampled(zero).store(tk.f0, all);
   at_origin_lanes<T, Arch>(b, z, z.ex, z.ev, B(sk1), B(ck1));
-  for (int l = 0; l < W; ++l) task[l].f1 = samples(l, b.h[l]);
+  sampled(h).store(tk.f1, all);
   LaneState<T> o, end;
   for (;;) {
+    M is_root, is_clear; // classify every lane's interval; the searching lanes act on it
+    classify_slots<T, Arch>(b, S::load(tk.f0), S::load(tk.f1), is_root, is_clear);
+    bool roots[W], clears[W];
+    is_root.store_aligned(roots);
+    is_clear.store_aligned(clears);
     bool any_root = false;
-    for (int l = 0; l < W; ++l) { // classify every searching lane's interval
-      LaneTask<T>& q = task[l];
+    for (int l = 0; l < W; ++l) {
       root[l] = false;
-      if (q.phase != LanePhase::Search) continue;
-      const SearchLimits<T> lim = search_limits(b, l);
-      const Interval c = classify_interval(q.f0, q.f1, lim.M, lim.J, b.noise[l], lim.min_width, false);
-      if (c == Interval::Root && q.events == kMaxEventsPerStep) {
+      if (tk.phase[l] != LanePhase::Search) continue;
+      if (roots[l] && tk.events[l] == kMaxEventsPerStep) {
         b.status[l] = kLaneEventStorm;
-        q.phase = LanePhase::Idle;
-      } else if (c == Interval::Root) {
-        q.lo = q.f0, q.hi = q.f1, q.len = q.f1.s - q.f0.s, q.it = 0;
-        q.phase = LanePhase::Root;
+        tk.phase[l] = LanePhase::Idle;
+      } else if (roots[l]) {
+        tk.phase[l] = LanePhase::Root;
         root[l] = any_root = true;
-      } else if (c == Interval::Clear) { // complete_lane_step, its state write-back deferred to the rows below
+      } else if (clears[l]) { // complete_lane_step, its state write-back deferred to the rows below
         const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-        if (grazing_turn(q.f0, q.f1, m, cfg)) gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
-        check_lane_step_end(lv, o, q.f0, q.f1, m, cfg);
-        if (q.moved) b.fprev[l] = q.f1.f, written[l] = 1;
-        q.phase = LanePhase::Idle;
+        const Sample<T> f0 = tk.f0.at(l), f1 = tk.f1.at(l);
+        if (grazing_turn(f0, f1, m, cfg)) gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+        check_lane_step_end(lv, o, f0, f1, m, cfg);
+        if (tk.moved[l]) b.fprev[l] = f1.f, written[l] = 1;
+        tk.phase[l] = LanePhase::Idle;
       } else { // bisection needed (Split): the per-lane code carries on
         const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
         gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
         gather_lane(z.ex, z.ev, b.h[l], sk1, ck1, l, n, W, end);
-        resume_lane_step(lv, o, end, q.f0, q.f1, q.moved, q.events, m, k, flip, cfg);
-        q.phase = LanePhase::Idle;
+        resume_lane_step(lv, o, end, tk.f0.at(l), tk.f1.at(l), tk.moved[l], tk.events[l], m, k, flip, cfg);
+        tk.phase[l] = LanePhase::Idle;
       }
     }
     if (!any_root) break;
-    hermite_lanes<T, Arch>(task, root); // the Halley iterations start from the quintic Hermite roots
-    for (int l = 0; l < W; ++l) root[l] = false;
-    for (bool searching = true; searching;) { // Halley iterations until every lane has its root
-      searching = false;
+    const M started = M::load_aligned(root);
+    const S f0 = S::load(tk.f0), f1 = S::load(tk.f1);
+    f0.store(tk.lo, started);
+    f1.store(tk.hi, started);
+    xsimd::select(started, f1.s - f0.s, L::load(tk.len)).store_aligned(tk.len);
+    xsimd::select(started, zero, L::load(tk.it)).store_aligned(tk.it);
+    hermite_lanes<T, Arch>(tk, started); // the Halley iterations start from the quintic Hermite roots
+    M act = started;
+    while (xsimd::any(act)) { // Halley iterations until every lane has its root
+      const B os = L::load(z.os);
+      const B t = xsimd::select(act, bracket_guard_slots<T, Arch>(L::load(tk.t), S::load(tk.lo), S::load(tk.hi)),
+                                L::load(tk.t));
+      t.store_aligned(tk.t);
+      L::store(z.t, xsimd::select(act, t, os));
       bool active[W];
-      for (int l = 0; l < W; ++l) {
-        LaneTask<T>& q = task[l];
-        z.t[l] = z.os[l];
-        active[l] = q.phase == LanePhase::Root;
-        if (active[l]) z.t[l] = q.t = bracket_guard(q.t, q.lo, q.hi);
-      }
+      act.store_aligned(active);
       evaluate_lanes<T, Arch>(b, z, active, sk, ck);
-      alignas(64) T steps[W] = {};
-      bool found[W] = {};
-      for (int l = 0; l < W; ++l) {
-        LaneTask<T>& q = task[l];
-        if (q.phase != LanePhase::Root) continue;
-        const Sample<T> p = samples(l, q.t);
-        const Halley r = halley_step(q.lo, q.hi, q.len, search_limits(b, l).tol, q.it++, p, q.t, steps[l]);
-        if (r == Halley::Next) {
-          steps[l] = 0;
-          searching = true;
-          continue;
-        }
-        if (r == Halley::Done) steps[l] = 0; // the root is the sampled point
-        found[l] = true;
-        z.sp[l] = z.esp[l], z.cp[l] = z.ecp[l]; // the phase at the root: the sampled one, advanced as locate_root does
-        if (r == Halley::DoneTaylor) advance_phase(z.sp[l], z.cp[l], b.omega[l] * steps[l]);
-        q.phase = LanePhase::Switch;
-        root[l] = true;
-      }
-      taylor_lanes<T, Arch>(b, z, steps, found);
+      alignas(64) T steps[W];
+      const HalleySlots<T, Arch> r = halley_slots<T, Arch>(tk, z, b, act, steps);
+      const M found = act && !r.next;
+      // The phase at the root: the sampled one, advanced as locate_root does past a Taylor step.
+      const B a = L::load(b.omega) * L::load(steps), s0 = L::load(z.esp), c0 = L::load(z.ecp);
+      const B sa = a - a * a * a / B(T(6)), ca = B(T(1)) - a * a / B(T(2));
+      const B spr = xsimd::select(r.taylor, s0 * ca + c0 * sa, s0),
+              cpr = xsimd::select(r.taylor, c0 * ca - s0 * sa, c0);
+      L::store(z.sp, xsimd::select(found, spr, L::load(z.sp)));
+      L::store(z.cp, xsimd::select(found, cpr, L::load(z.cp)));
+      bool found_l[W];
+      found.store_aligned(found_l);
+      taylor_lanes<T, Arch>(b, z, steps, found_l);
+      act = r.next;
     }
-    for (int l = 0; l < W; ++l) z.t[l] = root[l] ? task[l].t : z.os[l];
+    L::store(z.t, xsimd::select(started, L::load(tk.t), L::load(z.os)));
     switch_lanes<T, Arch>(km, b, z, root, m, k, cfg, ph);
     at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, L::load(z.sp), L::load(z.cp)); // f at the switch
-    for (int l = 0; l < W; ++l) {
-      z.t[l] = z.os[l];
-      if (!root[l]) continue;
-      task[l].f0 = samples(l, z.os[l]);
-      task[l].f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
-      z.t[l] = b.h[l];
-    }
+    S at_switch = sampled(L::load(z.os));
+    at_switch.f = zero; // g = 0 at a switch by construction; drop the rounding residual
+    at_switch.store(tk.f0, started);
+    L::store(z.t, xsimd::select(started, h, L::load(z.os)));
     evaluate_lanes<T, Arch>(b, z, root, sk, ck); // the step end after the switch
+    for (size_t i = 0; i < nw; i += W) {
+      L::store(z.ex + i, xsimd::select(started, L::load(z.ax + i), L::load(z.ex + i)));
+      L::store(z.ev + i, xsimd::select(started, L::load(z.av + i), L::load(z.ev + i)));
+    }
+    sampled(h).store(tk.f1, started);
     for (int l = 0; l < W; ++l) {
       if (!root[l]) continue;
-      for (int i = 0; i < n; ++i) z.ex[i * W + l] = z.ax[i * W + l], z.ev[i * W + l] = z.av[i * W + l];
-      task[l].f1 = samples(l, b.h[l]);
-      task[l].moved = true;
-      ++task[l].events;
-      task[l].phase = LanePhase::Search;
+      tk.moved[l] = true;
+      ++tk.events[l];
+      tk.phase[l] = LanePhase::Search;
     }
   }
   const auto put = L::ones(written);
