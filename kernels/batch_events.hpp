@@ -10,8 +10,10 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <bit>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 namespace vs::kernel {
 
@@ -39,23 +41,17 @@ template <class T> struct BatchEventBuffers {
 
 namespace detail {
 
-/// Where a lane of the batch handler stands.
-enum class LanePhase : int8_t { Idle, Search, Root };
-
 /// f, f', f'' of every lane of a block at one offset each, as rows [lane].
 template <class T, int W> struct SampleRows {
-  alignas(64) T s[W] = {}, f[W] = {}, d[W] = {}, dd[W] = {};
+  alignas(64) T s[W], f[W], d[W], dd[W];
   Sample<T> at(int l) const { return {s[l], f[l], d[l], dd[l]}; }
 };
 
 /// Every lane's progress through its event step in the batch handler, as rows [lane].
 template <class T, int W> struct LaneTasks {
-  SampleRows<T, W> f0, f1, lo, hi;      ///< f at the origin and at the step end; the root bracket
-  alignas(64) T len[W] = {}, t[W] = {}; ///< initial bracket length; the next evaluation's offset
-  alignas(64) T it[W] = {};             ///< Halley iterations (whole numbers)
-  int events[W] = {};                   ///< switches so far in the step
-  bool moved[W] = {};
-  LanePhase phase[W] = {};
+  SampleRows<T, W> f0, f1, lo, hi; ///< f at the origin and at the step end; the root bracket
+  alignas(64) T len[W], t[W];      ///< initial bracket length; the next evaluation's offset
+  alignas(64) T it[W], events[W];  ///< Halley iterations; switches so far in the step (whole numbers)
 };
 
 /// SIMD arithmetic on the lanes of one block, and the selections between the two states' per-lane tables.
@@ -69,13 +65,42 @@ template <class T, class Arch> struct LaneMath {
   static B pick(const M& in1, const T* const* a, size_t at) {
     return xsimd::select(in1, load(a[1] + at), load(a[0] + at));
   }
-  /// Lanes whose value in `v` (0 or 1 per lane) is 1.
-  static M ones(const int32_t* v) {
-    alignas(64) T s[W];
-    for (int l = 0; l < W; ++l) s[l] = static_cast<T>(v[l]);
-    return load(s) > B(T(0.5));
+  /// Whether the instruction set's masks are bit masks (AVX-512's mask registers).
+  static constexpr bool kBitMasks = std::is_same_v<Arch, xsimd::avx512f>;
+  /// The lanes of bit mask k (bit l: lane l).
+  static M from_bits(uint32_t k) {
+    if constexpr (kBitMasks) {
+      return M(static_cast<typename M::register_type>(k));
+    } else {
+      alignas(64) T s[W];
+      for (int l = 0; l < W; ++l) s[l] = static_cast<T>(k >> l & 1);
+      return load(s) > B(T(0.5));
+    }
+  }
+  /// The bit mask of the lanes of m.
+  static uint32_t bits(const M& m) {
+    if constexpr (kBitMasks) {
+      return static_cast<uint32_t>(m.data);
+    } else {
+      alignas(64) T s[W];
+      store(s, xsimd::select(m, B(T(1)), B(T(0))));
+      uint32_t k = 0;
+      for (int l = 0; l < W; ++l) k |= uint32_t{s[l] > T(0.5)} << l;
+      return k;
+    }
+  }
+  /// The bit mask of the lanes whose value in `v` is nonzero.
+  static uint32_t bits(const int32_t* v) {
+    uint32_t k = 0;
+    for (int l = 0; l < W; ++l) k |= uint32_t{v[l] != 0} << l;
+    return k;
   }
 };
+
+/// Calls f(l) for every lane l of bit mask k, in increasing order.
+template <class F> void for_each_lane(uint32_t k, F&& f) {
+  for (; k != 0; k &= k - 1) f(std::countr_zero(k));
+}
 
 /// Packing of the active lanes' entries of a [mode][lane] row into consecutive slots and back: AVX-512's compress
 /// and expand; other instruction sets have none (the caller packs lane by lane).
@@ -129,14 +154,15 @@ void finish_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, typename 
   L::store(z.dd, sigma * gdd);
 }
 
-// EventLane::at_origin of every lane for the state (x, v) at phase (sp, cp): samples into z.f, z.d, z.dd.
+// EventLane::at_origin of every lane for the state (x, v) at phase (sp, cp) (in1: the lanes in state 1): samples
+// into z.f, z.d, z.dd.
 template <class T, class Arch>
 void at_origin_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* x, const T* v,
-                     typename LaneMath<T, Arch>::B sp, typename LaneMath<T, Arch>::B cp) {
+                     typename LaneMath<T, Arch>::B sp, typename LaneMath<T, Arch>::B cp,
+                     const typename LaneMath<T, Arch>::M& in1) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   constexpr int W = L::W;
-  const auto in1 = L::ones(b.state);
   B g(T(0)), gd(T(0)), gdd(T(0));
   for (int i = 0; i < b.n; ++i) {
     const size_t at = static_cast<size_t>(i) * W;
@@ -156,22 +182,20 @@ template <class T> void lane_exp_sincos(const LaneView<T>& b, T* decay, T* angle
     exp_sincos_host(decay, angle, n, e, s, c);
 }
 
-// EventLane::evaluate of the lanes with active[l]: the state at offset z.t propagated exactly from the origin
-// (ox, ov at z.os) into (ax, av), f and its derivatives there into z.f, z.d, z.dd (phase at the step start: sk, ck).
-// The exp and sincos arguments of fewer than W active lanes are packed, so that the batches carry no idle lanes;
-// the other lanes compute with stale (finite) values and their results are not used.
+// EventLane::evaluate of the lanes of bit mask `active` (in1: the lanes in state 1): the state at offset z.t propagated
+// exactly from the origin (ox, ov at z.os) into (ax, av), f and its derivatives there into z.f, z.d, z.dd (phase at the
+// step start: sk, ck). The exp and sincos arguments of fewer than W active lanes are packed, so that the batches carry
+// no idle lanes; the other lanes compute with stale (finite) values and their results are not used.
 template <class T, class Arch>
-void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const bool* active, T sk, T ck) {
+void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, uint32_t active, T sk, T ck,
+                    const typename LaneMath<T, Arch>::M& in1) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   constexpr int W = L::W;
   const int n = b.n, n1 = n + 1;
-  const auto in1 = L::ones(b.state);
   const B t = L::load(z.t), dt = t - L::load(z.os);
   const size_t ph = static_cast<size_t>(n) * W;
-  int lanes[W], count = 0;
-  for (int l = 0; l < W; ++l)
-    if (active[l]) lanes[count++] = l;
+  const int count = std::popcount(active);
   if (count == W) {
     for (int i = 0; i < n; ++i) {
       const size_t at = static_cast<size_t>(i) * W;
@@ -183,8 +207,7 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const b
     lane_exp_sincos(b, z.decay, z.angle, n1 * W, z.e, z.sn, z.cs);
   } else if constexpr (RowPacking<T, Arch>::available) { // rows [mode][active lane], packed in SIMD
     using P = RowPacking<T, Arch>;
-    uint32_t k = 0;
-    for (int l = 0; l < W; ++l) k |= uint32_t{active[l]} << l;
+    const uint32_t k = active;
     for (int i = 0; i < n; ++i) { // in increasing order: each row's overhang is overwritten by the next
       const size_t at = static_cast<size_t>(i) * W;
       P::compress(z.decay + i * count, k, -L::pick(in1, b.zw, at) * dt);
@@ -200,6 +223,8 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const b
       P::expand(z.cs + at, k, z.pcs + i * count);
     }
   } else {
+    int lanes[W], a = 0;
+    for_each_lane(active, [&](int l) { lanes[a++] = l; });
     for (int a = 0; a < count; ++a) { // the arguments as the per-lane code forms them, lane after lane
       const int l = lanes[a], s = b.state[l];
       const T d = z.t[l] - z.os[l];
@@ -255,19 +280,16 @@ void contact_q_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEv
   L::store(z.q, q);
 }
 
-// The root states of the lanes with found[l] into (rx, rv): the evaluated state (ax, av) carried over steps[l] by
+// The root states of the lanes of `found` into (rx, rv): the evaluated state (ax, av) carried over steps[l] by
 // taylor_advance where steps[l] != 0 (taylor_state of every such lane at once, without tangents).
 template <class T, class Arch>
-void taylor_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* steps, const bool* found) {
+void taylor_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* steps,
+                  const typename LaneMath<T, Arch>::M& put, const typename LaneMath<T, Arch>::M& in1) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   constexpr int W = L::W;
-  const auto in1 = L::ones(b.state);
   const B d = L::load(steps);
   const auto move = d != B(T(0));
-  int32_t keep[W];
-  for (int l = 0; l < W; ++l) keep[l] = found[l];
-  const auto put = L::ones(keep);
   const B half(T(0.5)), six(T(6)); // x * 0.5 rounds as x / 2 does
   for (int i = 0; i < b.n; ++i) {
     const size_t at = static_cast<size_t>(i) * W;
@@ -295,6 +317,10 @@ template <class T, class Arch> struct SampleBatch {
   B s, f, d, dd;
   template <int W> static SampleBatch load(const SampleRows<T, W>& r) {
     return {B::load_aligned(r.s), B::load_aligned(r.f), B::load_aligned(r.d), B::load_aligned(r.dd)};
+  }
+  /// This sample into every slot of `r`.
+  template <int W> void store(SampleRows<T, W>& r) const {
+    s.store_aligned(r.s), f.store_aligned(r.f), d.store_aligned(r.d), dd.store_aligned(r.dd);
   }
   /// This sample into the slots of `r` where `m`.
   template <int W> void store(SampleRows<T, W>& r, const xsimd::batch_bool<T, Arch>& m) const {
@@ -458,20 +484,17 @@ void hermite_lanes(LaneTasks<T, W>& tk, const typename LaneMath<T, Arch>::M& act
   xsimd::select(act, root, L::load(tk.t)).store_aligned(tk.t);
 }
 
-// enter_state (without the bound refresh) of every lane with sw[l] into the other state: the current tables
-// selected from the two states' in SIMD rows instead of copied lane by lane at stride W.
-template <class T, class Arch> void enter_other_states(const ModalView<T>& km, const LaneView<T>& b, const bool* sw) {
+// enter_state (without the bound refresh) of every lane of bit mask sw into the other state (st1: the lanes in
+// state 1 before): the current tables selected from the two states' in SIMD rows instead of copied lane by lane.
+template <class T, class Arch>
+void enter_other_states(const ModalView<T>& km, const LaneView<T>& b, uint32_t sw, uint32_t st1) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   using M = typename L::M;
   constexpr int W = L::W;
   const int n = b.n;
-  int32_t to1[W], to0[W];
-  for (int l = 0; l < W; ++l) {
-    to1[l] = sw[l] && b.state[l] == 0, to0[l] = sw[l] && b.state[l] == 1;
-    if (sw[l]) b.state[l] = 1 - b.state[l];
-  }
-  const M in1 = L::ones(to1), in0 = L::ones(to0);
+  for_each_lane(sw, [&](int l) { b.state[l] = 1 - b.state[l]; });
+  const M in1 = L::from_bits(sw & ~st1), in0 = L::from_bits(sw & st1);
   auto pick = [&](const B& cur, const B& s0, const B& s1) {
     return xsimd::select(in1, s1, xsimd::select(in0, s0, cur));
   };
@@ -487,38 +510,32 @@ template <class T, class Arch> void enter_other_states(const ModalView<T>& km, c
   L::store(b.sigma_cur, pick(L::load(b.sigma_cur), B(T(-1)), B(T(1))));
 }
 
-// switch_state (without tangents or hook) of the lanes with sw[l] at their roots (state rx, rv at offset z.t, phase
-// z.sp, z.cp): contacts closed and opened, the switched state into the origin (ox, ov, z.os) and the lane's tables
-// (enter_state). Lanes without sw[l] are idle: their buffers are overwritten.
+// switch_state (without tangents or hook) of the lanes of bit mask sw (st1: those in state 1) at their roots (state rx,
+// rv at offset z.t, phase z.sp, z.cp): contacts closed and opened, the switched state into the origin (ox, ov, z.os)
+// and the lane's tables (enter_state). The other lanes are idle: their buffers are overwritten.
 template <class T, class Arch>
-void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEventBuffers<T>& z, const bool* sw, int m,
-                  int k, const KernelConfig& cfg, const PhaseView<T>& ph) {
+void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEventBuffers<T>& z, uint32_t sw,
+                  uint32_t st1, int m, int k, const KernelConfig& cfg, const PhaseView<T>& ph) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   constexpr int W = L::W;
   const int n = b.n;
   contact_q_lanes<T, Arch>(km, b, z, z.rx, z.rv);
-  alignas(64) T inv_to[W];
-  int32_t from0[W];
-  for (int l = 0; l < W; ++l) {
-    const int to = 1 - b.state[l];
-    from0[l] = b.state[l] == 0;
-    inv_to[l] = km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0);
-    if (sw[l] && b.state[l] == 1) { // release: close the open contact
-      const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k), ph.sin(k + 1), ph.cos(k + 1)};
-      close_contact(lv, z.q[l], event_time(b, l, m, k, z.t[l], cfg), z.sp[l], z.cp[l], cfg);
-    }
-  }
-  const auto in1 = L::ones(b.state), f0m = L::ones(from0);
-  const B om = L::load(b.omega), sp = L::load(z.sp), cp = L::load(z.cp), inv = L::load(inv_to);
+  for_each_lane(sw & st1, [&](int l) { // release: close the open contact
+    const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k), ph.sin(k + 1), ph.cos(k + 1)};
+    close_contact(lv, z.q[l], event_time(b, l, m, k, z.t[l], cfg), z.sp[l], z.cp[l], cfg);
+  });
+  auto inv_norm2 = [&](int to) { return km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0); };
+  const auto in1 = L::from_bits(st1), f0m = !in1;
+  const B om = L::load(b.omega), sp = L::load(z.sp), cp = L::load(z.cp);
+  const B inv = xsimd::select(in1, B(inv_norm2(0)), B(inv_norm2(1)));
   for (int i = 0; i < n; ++i) { // eta, eta' in the state switched from, into (ax, av)
     const size_t at = static_cast<size_t>(i) * W;
     const B P = L::pick(in1, b.P, at), Q = L::pick(in1, b.Q, at);
     L::store(z.ax + at, L::load(z.rx + at) + P * sp + Q * cp + L::pick(in1, b.eta_c, at));
     L::store(z.av + at, L::load(z.rv + at) + om * (P * cp - Q * sp));
   }
-  int dirs[2] = {0, 0}; // switching lanes from state 0, from state 1
-  for (int l = 0; l < W; ++l) dirs[b.state[l]] += sw[l];
+  const int dirs[2] = {std::popcount(sw & ~st1), std::popcount(sw & st1)}; // switching from state 0, from state 1
   B r(T(0)), rv(T(0)), gd(T(0)); // T01 (from 0) or T10 = T01^T (from 1) into (ex, ev), and the map's sums
   for (int p = 0; p < n; ++p) {
     B e(T(0)), ed(T(0));
@@ -547,32 +564,64 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
     L::store(z.ox + at, en - (P * sp + Q * cp + L::pick(f0m, b.eta_c, at)));
     L::store(z.ov + at, edn - om * (P * cp - Q * sp));
   }
-  for (int l = 0; l < W; ++l) {
-    if (!sw[l]) continue;
-    z.os[l] = z.t[l];
-    ++b.switches[l];
-  }
-  enter_other_states<T, Arch>(km, b, sw);
-  refresh_bound_batch<T, Arch>(km, b, z.ox, z.ov, sw);
+  L::store(z.os, xsimd::select(L::from_bits(sw), L::load(z.t), L::load(z.os)));
+  bool only[W];
+  for (int l = 0; l < W; ++l) only[l] = sw >> l & 1;
+  for_each_lane(sw, [&](int l) { ++b.switches[l]; });
+  enter_other_states<T, Arch>(km, b, sw, st1);
+  refresh_bound_batch<T, Arch>(km, b, z.ox, z.ov, only);
   contact_q_lanes<T, Arch>(km, b, z, z.ox, z.ov);
-  for (int l = 0; l < W; ++l)
-    if (sw[l] && b.state[l] == 1) // contact begins
-      open_contact(b, l, z.q[l], event_time(b, l, m, k, z.t[l], cfg), m, z.sp[l], z.cp[l]);
+  for_each_lane(sw & ~st1, [&](int l) { // contact begins
+    open_contact(b, l, z.q[l], event_time(b, l, m, k, z.t[l], cfg), m, z.sp[l], z.cp[l]);
+  });
 }
 
 } // namespace detail
 
-/// handle_lane_step for the lanes of one full SIMD block with flagged[l] set, in lock step. Rounds: every lane
+namespace detail {
+
+#if defined(__GNUC__) && !defined(__clang__) // the AVX-512 sqrt intrinsic's undefined operand, as above
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// lane_step_admissible (kernels/lane_event_code.hpp) of the lanes of bit mask `lanes` at once: the admissible ones,
+// the others flagged as it flags them.
+template <class T, class Arch> uint32_t admissible_lanes(const LaneView<T>& b, uint32_t lanes) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  constexpr int W = L::W;
+  uint32_t ok = 0;
+  for (int l = 0; l < W; ++l) ok |= uint32_t{b.status[l] == kLaneOk} << l;
+  lanes &= ok;
+  const B gs = L::load(b.gs[0]), gc = L::load(b.gc[0]);
+  const B linear = xsimd::sqrt(gs * gs + gc * gc) + xsimd::abs(L::load(b.g0[0]));
+  const T unit = std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon());
+  const uint32_t finite = L::bits(xsimd::isfinite(L::load(b.curvature)));
+  const uint32_t diverged = finite & L::bits(linear > B(T(0)) && L::load(b.noise) > B(T(1e6) * unit) * linear);
+  for_each_lane(lanes & ~finite, [&](int l) { b.status[l] = kLaneNonFinite; });
+  for_each_lane(lanes & diverged, [&](int l) { b.status[l] = kLaneDiverged; });
+  return lanes & finite & ~diverged;
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+} // namespace detail
+
+/// handle_lane_step for the lanes of bit mask `flagged` of one full SIMD block, in lock step. Rounds: every lane
 /// searching its interval classifies it (clear: the lane completes; bisection needed: the lane carries on alone in
 /// resume_lane_step; a root: Hermite start); the Halley iterations of all lanes with a root share SIMD evaluations
 /// until each has its root; all of them switch together, and one SIMD evaluation gives each its step end. Needs a
 /// block without tangents or switch hook.
 template <class T, class Arch>
-void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const PhaseView<T>& ph, const bool* flagged, int m,
+void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const PhaseView<T>& ph, uint32_t flagged, int m,
                        int k, bool flip, const KernelConfig& cfg) {
   using namespace detail;
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
+  using M = typename L::M;
+  using S = SampleBatch<T, Arch>;
   constexpr int W = L::W;
   const int n = km.n;
   const BatchEventBuffers<T> z(b.event_scratch, n, W);
@@ -586,109 +635,89 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     L::store(z.ox + i, L::load(xr + i)), L::store(z.ov + i, L::load(vr + i));
     L::store(z.ex + i, L::load(xw + i)), L::store(z.ev + i, L::load(vw + i));
   }
-  using S = SampleBatch<T, Arch>;
-  using M = typename L::M;
-  LaneTasks<T, W> tk;
-  bool root[W];
-  int32_t written[W] = {}; // lanes that switched and completed: their step-end state (ex, ev) goes to the write buffer
-  for (int l = 0; l < W; ++l) {
-    z.os[l] = 0, z.sp[l] = sk, z.cp[l] = ck;
-    if (flagged[l] && lane_step_admissible(b, l)) tk.phase[l] = LanePhase::Search;
-  }
+  const B zero(T(0)), one(T(1)), h = L::load(b.h);
+  L::store(z.os, zero), L::store(z.sp, B(sk)), L::store(z.cp, B(ck));
+  uint32_t st1 = L::bits(b.state); // lanes in state 1
+  M in1 = L::from_bits(st1);
+  uint32_t search = admissible_lanes<T, Arch>(b, flagged); // lanes classifying their interval
+  uint32_t moved = 0, written = 0; // lanes that switched; those of them completed (step end to the write buffer)
   // Samples of every lane at offsets s from the last at_origin_lanes or evaluate_lanes.
   auto sampled = [&](const B& s) { return S{s, L::load(z.f), L::load(z.d), L::load(z.dd)}; };
-  const M all(true);
-  const B zero(T(0)), h = L::load(b.h);
-  at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, B(sk), B(ck));
-  sampled(zero).store(tk.f0, all);
-  at_origin_lanes<T, Arch>(b, z, z.ex, z.ev, B(sk1), B(ck1));
-  sampled(h).store(tk.f1, all);
+  LaneTasks<T, W> tk; // every row is stored before it is read
+  at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, B(sk), B(ck), in1);
+  sampled(zero).store(tk.f0), sampled(zero).store(tk.lo);
+  at_origin_lanes<T, Arch>(b, z, z.ex, z.ev, B(sk1), B(ck1), in1);
+  sampled(h).store(tk.f1), sampled(h).store(tk.hi);
+  L::store(tk.len, zero), L::store(tk.t, zero), L::store(tk.it, zero), L::store(tk.events, zero);
   LaneState<T> o, end;
-  for (;;) {
+  while (search != 0) {
     M is_root, is_clear; // classify every lane's interval; the searching lanes act on it
     classify_slots<T, Arch>(b, S::load(tk.f0), S::load(tk.f1), is_root, is_clear);
-    bool roots[W], clears[W];
-    is_root.store_aligned(roots);
-    is_clear.store_aligned(clears);
-    bool any_root = false;
-    for (int l = 0; l < W; ++l) {
-      root[l] = false;
-      if (tk.phase[l] != LanePhase::Search) continue;
-      if (roots[l] && tk.events[l] == kMaxEventsPerStep) {
-        b.status[l] = kLaneEventStorm;
-        tk.phase[l] = LanePhase::Idle;
-      } else if (roots[l]) {
-        tk.phase[l] = LanePhase::Root;
-        root[l] = any_root = true;
-      } else if (clears[l]) { // complete_lane_step, its state write-back deferred to the rows below
-        const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-        const Sample<T> f0 = tk.f0.at(l), f1 = tk.f1.at(l);
-        if (grazing_turn(f0, f1, m, cfg)) gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
-        check_lane_step_end(lv, o, f0, f1, m, cfg);
-        if (tk.moved[l]) b.fprev[l] = f1.f, written[l] = 1;
-        tk.phase[l] = LanePhase::Idle;
-      } else { // bisection needed (Split): the per-lane code carries on
-        const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-        gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
-        gather_lane(z.ex, z.ev, b.h[l], sk1, ck1, l, n, W, end);
-        resume_lane_step(lv, o, end, tk.f0.at(l), tk.f1.at(l), tk.moved[l], tk.events[l], m, k, flip, cfg);
-        tk.phase[l] = LanePhase::Idle;
-      }
-    }
-    if (!any_root) break;
-    const M started = M::load_aligned(root);
+    uint32_t roots = L::bits(is_root) & search;
+    const uint32_t clears = L::bits(is_clear) & search & ~roots, splits = search & ~roots & ~clears;
+    const uint32_t storms = roots & L::bits(L::load(tk.events) == B(T(kMaxEventsPerStep)));
+    roots &= ~storms;
+    for_each_lane(storms, [&](int l) { b.status[l] = kLaneEventStorm; });
+    for_each_lane(clears, [&](int l) { // complete_lane_step, its state write-back deferred to the rows below
+      const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
+      const Sample<T> f0 = tk.f0.at(l), f1 = tk.f1.at(l);
+      if (grazing_turn(f0, f1, m, cfg)) gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+      check_lane_step_end(lv, o, f0, f1, m, cfg);
+      if (moved >> l & 1) b.fprev[l] = f1.f, written |= uint32_t{1} << l;
+    });
+    for_each_lane(splits, [&](int l) { // bisection needed: the per-lane code carries on
+      const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
+      gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+      gather_lane(z.ex, z.ev, b.h[l], sk1, ck1, l, n, W, end);
+      resume_lane_step(lv, o, end, tk.f0.at(l), tk.f1.at(l), (moved >> l & 1) != 0, static_cast<int>(tk.events[l]), m,
+                       k, flip, cfg);
+    });
+    search = roots;
+    if (roots == 0) break;
+    const M started = L::from_bits(roots);
     const S f0 = S::load(tk.f0), f1 = S::load(tk.f1);
     f0.store(tk.lo, started);
     f1.store(tk.hi, started);
-    xsimd::select(started, f1.s - f0.s, L::load(tk.len)).store_aligned(tk.len);
-    xsimd::select(started, zero, L::load(tk.it)).store_aligned(tk.it);
-    hermite_lanes<T, Arch>(tk, started); // the Halley iterations start from the quintic Hermite roots
-    M act = started;
-    while (xsimd::any(act)) { // Halley iterations until every lane has its root
-      const B os = L::load(z.os);
+    L::store(tk.len, xsimd::select(started, f1.s - f0.s, L::load(tk.len)));
+    L::store(tk.it, xsimd::select(started, zero, L::load(tk.it)));
+    hermite_lanes<T, Arch>(tk, started);      // the Halley iterations start from the quintic Hermite roots
+    for (M act = started; xsimd::any(act);) { // Halley iterations until every lane has its root
       const B t = xsimd::select(act, bracket_guard_slots<T, Arch>(L::load(tk.t), S::load(tk.lo), S::load(tk.hi)),
                                 L::load(tk.t));
-      t.store_aligned(tk.t);
-      L::store(z.t, xsimd::select(act, t, os));
-      bool active[W];
-      act.store_aligned(active);
-      evaluate_lanes<T, Arch>(b, z, active, sk, ck);
+      L::store(tk.t, t);
+      L::store(z.t, xsimd::select(act, t, L::load(z.os)));
+      evaluate_lanes<T, Arch>(b, z, L::bits(act), sk, ck, in1);
       alignas(64) T steps[W];
       const HalleySlots<T, Arch> r = halley_slots<T, Arch>(tk, z, b, act, steps);
       const M found = act && !r.next;
       // The phase at the root: the sampled one, advanced as locate_root does past a Taylor step.
       const B a = L::load(b.omega) * L::load(steps), s0 = L::load(z.esp), c0 = L::load(z.ecp);
-      const B sa = a - a * a * a / B(T(6)), ca = B(T(1)) - a * a / B(T(2));
+      const B sa = a - a * a * a / B(T(6)), ca = one - a * a / B(T(2));
       const B spr = xsimd::select(r.taylor, s0 * ca + c0 * sa, s0),
               cpr = xsimd::select(r.taylor, c0 * ca - s0 * sa, c0);
       L::store(z.sp, xsimd::select(found, spr, L::load(z.sp)));
       L::store(z.cp, xsimd::select(found, cpr, L::load(z.cp)));
-      bool found_l[W];
-      found.store_aligned(found_l);
-      taylor_lanes<T, Arch>(b, z, steps, found_l);
+      taylor_lanes<T, Arch>(b, z, steps, found, in1);
       act = r.next;
     }
     L::store(z.t, xsimd::select(started, L::load(tk.t), L::load(z.os)));
-    switch_lanes<T, Arch>(km, b, z, root, m, k, cfg, ph);
-    at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, L::load(z.sp), L::load(z.cp)); // f at the switch
+    switch_lanes<T, Arch>(km, b, z, roots, st1, m, k, cfg, ph);
+    in1 = L::from_bits(st1 ^= roots);
+    at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, L::load(z.sp), L::load(z.cp), in1); // f at the switch
     S at_switch = sampled(L::load(z.os));
     at_switch.f = zero; // g = 0 at a switch by construction; drop the rounding residual
     at_switch.store(tk.f0, started);
     L::store(z.t, xsimd::select(started, h, L::load(z.os)));
-    evaluate_lanes<T, Arch>(b, z, root, sk, ck); // the step end after the switch
+    evaluate_lanes<T, Arch>(b, z, roots, sk, ck, in1); // the step end after the switch
     for (size_t i = 0; i < nw; i += W) {
       L::store(z.ex + i, xsimd::select(started, L::load(z.ax + i), L::load(z.ex + i)));
       L::store(z.ev + i, xsimd::select(started, L::load(z.av + i), L::load(z.ev + i)));
     }
     sampled(h).store(tk.f1, started);
-    for (int l = 0; l < W; ++l) {
-      if (!root[l]) continue;
-      tk.moved[l] = true;
-      ++tk.events[l];
-      tk.phase[l] = LanePhase::Search;
-    }
+    L::store(tk.events, xsimd::select(started, L::load(tk.events) + one, L::load(tk.events)));
+    moved |= roots;
   }
-  const auto put = L::ones(written);
+  const M put = L::from_bits(written);
   T* xo = b.x_write(flip);
   T* vo = b.v_write(flip);
   for (size_t i = 0; i < nw; i += W) {

@@ -10,6 +10,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -50,7 +51,6 @@ bool step_batch(const ModalView<T>& mv, const LaneView<T>& b, const PhaseView<T>
   constexpr int W = V::width;
   const int n = b.n, nt = Tangents ? b.nt : 0;
   const size_t nw = static_cast<size_t>(n) * W;
-  alignas(64) T f_start[W], f_end[W], margin[W];
   const T* xr = b.x_read(flip);
   const T* vr = b.v_read(flip);
   T* xw = b.x_write(flip);
@@ -89,19 +89,14 @@ bool step_batch(const ModalView<T>& mv, const LaneView<T>& b, const PhaseView<T>
   const B mg = V::load(b.margin);
   V::store(b.fprev, f);
   if (!V::all_negative(f + mg, fp + mg)) {
-    V::store(f_start, fp);
-    V::store(f_end, f);
-    V::store(margin, mg);
-    bool flagged[W];
-    int count = 0;
-    for (int l = 0; l < W; ++l) count += flagged[l] = !(std::max(f_start[l], f_end[l]) + margin[l] < 0);
-    if (!Tangents && count >= kBatchEventMinLanes && cfg.batch_events && !b.on_switch) {
+    using L = detail::LaneMath<T, Arch>;
+    const uint32_t flagged = L::bits(!(detail::max_of(fp, f) + mg < B(T(0))));
+    if (!Tangents && std::popcount(flagged) >= kBatchEventMinLanes && cfg.batch_events && !b.on_switch) {
       if (b.batch_calls) ++*b.batch_calls;
       handle_batch_step<T, Arch>(mv, b, pv, flagged, m, k, flip, cfg);
       return true;
     }
-    for (int l = 0; l < W; ++l)
-      if (flagged[l]) handle_step(mv, b, pv, l, m, k, flip, cfg);
+    detail::for_each_lane(flagged, [&](int l) { handle_step(mv, b, pv, l, m, k, flip, cfg); });
     return true;
   }
   return false;
