@@ -565,11 +565,9 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
     L::store(z.ov + at, edn - om * (P * cp - Q * sp));
   }
   L::store(z.os, xsimd::select(L::from_bits(sw), L::load(z.t), L::load(z.os)));
-  bool only[W];
-  for (int l = 0; l < W; ++l) only[l] = sw >> l & 1;
   for_each_lane(sw, [&](int l) { ++b.switches[l]; });
   enter_other_states<T, Arch>(km, b, sw, st1);
-  refresh_bound_batch<T, Arch>(km, b, z.ox, z.ov, only);
+  refresh_bound_batch<T, Arch>(km, b, z.ox, z.ov, L::from_bits(sw));
   contact_q_lanes<T, Arch>(km, b, z, z.ox, z.ov);
   for_each_lane(sw & ~st1, [&](int l) { // contact begins
     open_contact(b, l, z.q[l], event_time(b, l, m, k, z.t[l], cfg), m, z.sp[l], z.cp[l]);
@@ -658,13 +656,19 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     const uint32_t storms = roots & L::bits(L::load(tk.events) == B(T(kMaxEventsPerStep)));
     roots &= ~storms;
     for_each_lane(storms, [&](int l) { b.status[l] = kLaneEventStorm; });
-    for_each_lane(clears, [&](int l) { // complete_lane_step, its state write-back deferred to the rows below
-      const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-      const Sample<T> f0 = tk.f0.at(l), f1 = tk.f1.at(l);
-      if (grazing_turn(f0, f1, m, cfg)) gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
-      check_lane_step_end(lv, o, f0, f1, m, cfg);
-      if (moved >> l & 1) b.fprev[l] = f1.f, written |= uint32_t{1} << l;
-    });
+    if (clears != 0) { // check_lane_step_end, the step-end state write-back deferred to the rows below
+      const B f1 = L::load(tk.f1.f), d0 = L::load(tk.f0.d), d1 = L::load(tk.f1.d);
+      for_each_lane(clears & ~L::bits(xsimd::isfinite(f1)), [&](int l) { b.status[l] = kLaneNonFinite; });
+      const uint32_t turns = m >= cfg.transient ? clears & L::bits(d0 > zero && d1 < zero) : 0; // grazing_turn
+      for_each_lane(turns, [&](int l) {
+        const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
+        gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+        b.approach[l] = std::min(b.approach[l], -turning_max(lv, o, tk.f0.at(l), tk.f1.at(l)));
+      });
+      const uint32_t done = clears & moved;
+      L::store(b.fprev, xsimd::select(L::from_bits(done), f1, L::load(b.fprev)));
+      written |= done;
+    }
     for_each_lane(splits, [&](int l) { // bisection needed: the per-lane code carries on
       const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
       gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);

@@ -17,10 +17,10 @@ namespace vs::kernel {
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 /// refresh_bound (kernels/lane_state.hpp) of all W lanes at once from the state x, v ([mode][lane]), or only of the
-/// lanes with only[l] set; the same arithmetic in the same order, so bit-identical to it lane by lane.
+/// lanes of `only` (bit l: lane l); the same arithmetic in the same order, so bit-identical to it lane by lane.
 template <class T, class Arch>
 void refresh_bound_batch(const ModalView<T>& km, const LaneView<T>& b, const T* x, const T* v,
-                         const bool* only = nullptr) {
+                         const xsimd::batch_bool<T, Arch>& only = xsimd::batch_bool<T, Arch>(true)) {
   using B = xsimd::batch<T, Arch>;
   struct V {
     static B load(const T* p) { return B::load_aligned(p); }
@@ -45,17 +45,11 @@ void refresh_bound_batch(const ModalView<T>& km, const LaneView<T>& b, const T* 
   }
   const B om = V::load(b.omega), h = V::load(b.h);
   curvature = curvature + om * om * forcing;
-  alignas(64) T out[4][W];
-  T* dst[4] = {b.curvature, b.jerk, b.margin, b.noise};
-  if (only)
-    for (int j = 0; j < 4; ++j) dst[j] = out[j];
-  V::store(dst[0], curvature);
-  V::store(dst[1], jerk + om * om * om * forcing);
-  V::store(dst[2], B(static_cast<T>(b.safety)) * curvature * h * h / B(T(8)));
-  V::store(dst[3], B(std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon())) * scale);
-  if (only)
-    for (int l = 0; l < W; ++l)
-      if (only[l]) b.curvature[l] = out[0][l], b.jerk[l] = out[1][l], b.margin[l] = out[2][l], b.noise[l] = out[3][l];
+  auto put = [&](T* dst, const B& value) { V::store(dst, xsimd::select(only, value, V::load(dst))); };
+  put(b.curvature, curvature);
+  put(b.jerk, jerk + om * om * om * forcing);
+  put(b.margin, B(static_cast<T>(b.safety)) * curvature * h * h / B(T(8)));
+  put(b.noise, B(std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon())) * scale);
 }
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
