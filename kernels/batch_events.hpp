@@ -464,7 +464,7 @@ void hermite_lanes(LaneTasks<T, W>& tk, const typename LaneMath<T, Arch>::M& act
   const B r0 = f1 - f0 - d0 - c0, r1 = d1 - d0 - two * c0, r2 = two * c1 - two * c0;
   const B k3 = B(T(10)) * r0 - B(T(4)) * r1 + r2 / two, k4 = B(T(-15)) * r0 + B(T(7)) * r1 - r2;
   const B k5 = B(T(6)) * r0 - B(T(3)) * r1 + r2 / two;
-  const B eps4(4 * std::numeric_limits<T>::epsilon()), three(T(3)), four(T(4)), five(T(5));
+  const B stop(hermite_stop<T>()), three(T(3)), four(T(4)), five(T(5));
   B lo(T(0)), hi(T(1)), u = f0 / (f0 - f1), root(T(0));
   M done = !act;
   for (int it = 0; it < 60 && !xsimd::all(done); ++it) {
@@ -474,7 +474,7 @@ void hermite_lanes(LaneTasks<T, W>& tk, const typename LaneMath<T, Arch>::M& act
     hi = xsimd::select(pos && !done, u, hi);
     lo = xsimd::select(!pos && !done, u, lo);
     B next = xsimd::select(dp != B(T(0)), u - p / dp, (lo + hi) / two);
-    const M conv = xsimd::abs(next - u) <= eps4 && !done;
+    const M conv = xsimd::abs(next - u) <= stop && !done;
     root = xsimd::select(conv, a_s + len * next, root);
     done = done || conv;
     next = xsimd::select(!(next > lo && next < hi), (lo + hi) / two, next);

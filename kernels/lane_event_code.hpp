@@ -162,6 +162,13 @@ template <class T> VS_HD bool single_crossing(const Sample<T>& a, const Sample<T
   return rising || (a.dd - J * half > 0 && b.dd - J * half > 0);
 }
 
+// Newton step (a fraction of the bracket) below which hermite_root stops: its next iterate is then within ~1e-14 of
+// the quintic's root, far inside the 1e-5 of the bracket that lets the first exact Halley evaluation finish; the
+// Halley step, not this start, sets the root's accuracy.
+template <class T> VS_HD constexpr T hermite_stop() {
+  return std::max(T(1e-7), 4 * std::numeric_limits<T>::epsilon());
+}
+
 // Root in (a, b) of the quintic Hermite interpolant of f (from f, f', f'' at both ends; no evaluation of f):
 // Newton on the quintic, safeguarded by bisection of the bracket [0, 1] of u (f(a) <= 0 < f(b)).
 template <class T> VS_HD T hermite_root(const Sample<T>& a, const Sample<T>& b) {
@@ -176,7 +183,7 @@ template <class T> VS_HD T hermite_root(const Sample<T>& a, const Sample<T>& b) 
     const T dp = d0 + u * (2 * c0 + u * (3 * k3 + u * (4 * k4 + u * 5 * k5)));
     (p > 0 ? hi : lo) = u;
     T next = dp != 0 ? u - p / dp : (lo + hi) / 2;
-    if (std::abs(next - u) <= 4 * std::numeric_limits<T>::epsilon()) return a.s + len * next;
+    if (std::abs(next - u) <= hermite_stop<T>()) return a.s + len * next;
     if (!(next > lo && next < hi)) next = (lo + hi) / 2;
     u = next;
   }
