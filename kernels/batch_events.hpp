@@ -6,6 +6,7 @@
 
 #include "kernels/exp_sincos_host.hpp"
 #include "kernels/lane_event_code.hpp"
+#include "kernels/lane_masks.hpp"
 #include "kernels/refresh_bound_batch.hpp"
 
 #include <xsimd/xsimd.hpp>
@@ -65,42 +66,9 @@ template <class T, class Arch> struct LaneMath {
   static B pick(const M& in1, const T* const* a, size_t at) {
     return xsimd::select(in1, load(a[1] + at), load(a[0] + at));
   }
-  /// Whether the instruction set's masks are bit masks (AVX-512's mask registers).
-  static constexpr bool kBitMasks = std::is_same_v<Arch, xsimd::avx512f>;
-  /// The lanes of bit mask k (bit l: lane l).
-  static M from_bits(uint32_t k) {
-    if constexpr (kBitMasks) {
-      return M(static_cast<typename M::register_type>(k));
-    } else {
-      alignas(64) T s[W];
-      for (int l = 0; l < W; ++l) s[l] = static_cast<T>(k >> l & 1);
-      return load(s) > B(T(0.5));
-    }
-  }
-  /// The bit mask of the lanes of m.
-  static uint32_t bits(const M& m) {
-    if constexpr (kBitMasks) {
-      return static_cast<uint32_t>(m.data);
-    } else {
-      alignas(64) T s[W];
-      store(s, xsimd::select(m, B(T(1)), B(T(0))));
-      uint32_t k = 0;
-      for (int l = 0; l < W; ++l) k |= uint32_t{s[l] > T(0.5)} << l;
-      return k;
-    }
-  }
-  /// The bit mask of the lanes whose value in `v` is nonzero.
-  static uint32_t bits(const int32_t* v) {
-    uint32_t k = 0;
-    for (int l = 0; l < W; ++l) k |= uint32_t{v[l] != 0} << l;
-    return k;
-  }
+  static M from_bits(uint32_t k) { return LaneMasks<T, Arch>::from_bits(k); } ///< LaneMasks::from_bits
+  static uint32_t bits(const M& m) { return LaneMasks<T, Arch>::bits(m); }    ///< LaneMasks::bits
 };
-
-/// Calls f(l) for every lane l of bit mask k, in increasing order.
-template <class F> void for_each_lane(uint32_t k, F&& f) {
-  for (; k != 0; k &= k - 1) f(std::countr_zero(k));
-}
 
 /// Packing of the active lanes' entries of a [mode][lane] row into consecutive slots and back: AVX-512's compress
 /// and expand; other instruction sets have none (the caller packs lane by lane).
@@ -588,10 +556,8 @@ namespace detail {
 template <class T, class Arch> uint32_t admissible_lanes(const LaneView<T>& b, uint32_t lanes) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
-  constexpr int W = L::W;
-  uint32_t ok = 0;
-  for (int l = 0; l < W; ++l) ok |= uint32_t{b.status[l] == kLaneOk} << l;
-  lanes &= ok;
+  static_assert(kLaneOk == 0, "status 0: ok");
+  lanes &= ~LaneMasks<T, Arch>::nonzero(b.status);
   const B gs = L::load(b.gs[0]), gc = L::load(b.gc[0]);
   const B linear = xsimd::sqrt(gs * gs + gc * gc) + xsimd::abs(L::load(b.g0[0]));
   const T unit = std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon());
@@ -635,7 +601,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   }
   const B zero(T(0)), one(T(1)), h = L::load(b.h);
   L::store(z.os, zero), L::store(z.sp, B(sk)), L::store(z.cp, B(ck));
-  uint32_t st1 = L::bits(b.state); // lanes in state 1
+  uint32_t st1 = LaneMasks<T, Arch>::nonzero(b.state); // lanes in state 1
   M in1 = L::from_bits(st1);
   uint32_t search = admissible_lanes<T, Arch>(b, flagged); // lanes classifying their interval
   uint32_t moved = 0, written = 0; // lanes that switched; those of them completed (step end to the write buffer)

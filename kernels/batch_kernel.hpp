@@ -96,7 +96,7 @@ bool step_batch(const ModalView<T>& mv, const LaneView<T>& b, const PhaseView<T>
       handle_batch_step<T, Arch>(mv, b, pv, flagged, m, k, flip, cfg);
       return true;
     }
-    detail::for_each_lane(flagged, [&](int l) { handle_step(mv, b, pv, l, m, k, flip, cfg); });
+    for_each_lane(flagged, [&](int l) { handle_step(mv, b, pv, l, m, k, flip, cfg); });
     return true;
   }
   return false;

@@ -1,6 +1,7 @@
 // The detector refresh (refresh_bound, kernels/lane_state.hpp) of a whole SIMD block at once.
 #pragma once
 
+#include "kernels/lane_masks.hpp"
 #include "kernels/lane_view.hpp"
 
 #include <xsimd/xsimd.hpp>
@@ -27,9 +28,7 @@ void refresh_bound_batch(const ModalView<T>& km, const LaneView<T>& b, const T* 
     static void store(T* p, const B& a) { a.store_aligned(p); }
   };
   constexpr int W = static_cast<int>(B::size);
-  alignas(64) T st[W];
-  for (int l = 0; l < W; ++l) st[l] = static_cast<T>(b.state[l]);
-  const auto in1 = V::load(st) > B(T(0.5));
+  const auto in1 = LaneMasks<T, Arch>::from_bits(LaneMasks<T, Arch>::nonzero(b.state));
   const B xi = xsimd::select(in1, V::load(b.xi[1]), V::load(b.xi[0]));
   const B gs = V::load(b.gs_cur), gc = V::load(b.gc_cur), forcing = xsimd::sqrt(gs * gs + gc * gc);
   const B one(T(1)), two(T(2)), four(T(4));
