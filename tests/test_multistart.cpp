@@ -130,5 +130,31 @@ TEST(CliMap, OnlyTheCentredStopDropsModes) {
   EXPECT_EQ(h.read_vector<int32_t>("/modes_propagated", 3), (std::vector<int32_t>{8, 4, 8}));
 }
 
+// --all-modes keeps every mode in the run and the analysis: the same response (the dropped modes stay at rest), and
+// a full-phase-space Floquet spectrum that contains the excited one (the two sets do not couple).
+TEST(CliMap, AllModesPropagatesEveryModeToTheSameResponse) {
+  ScratchDir dir;
+  const std::vector<std::string> base = {"map",         "--x", "omega:1.3:2.4:5", "--y", "excitation.accel:6:14:2",
+                                         "--transient", "60",  "--record",        "24",  "--quiet"};
+  std::vector<std::string> dropped = base, all = base;
+  dropped.insert(dropped.end(), {"--out", dir.file("d.h5")});
+  all.insert(all.end(), {"--all-modes", "--out", dir.file("a.h5")});
+  ASSERT_TRUE(run_cli(dropped).ok());
+  const RunResult r = run_cli(all);
+  ASSERT_TRUE(r.ok()) << r;
+  H5Reader d(dir.file("d.h5")), a(dir.file("a.h5"));
+  EXPECT_EQ(d.read_vector<int32_t>("/modes_propagated", 2), (std::vector<int32_t>{4, 4}));
+  EXPECT_EQ(a.read_vector<int32_t>("/modes_propagated", 2), (std::vector<int32_t>{8, 8}));
+  for (const char* name : {"/period", "/impacts_per_cycle", "/label_code"})
+    EXPECT_EQ(d.read_matrix<int32_t>(name, 2, 5).data, a.read_matrix<int32_t>(name, 2, 5).data) << name;
+  auto doubles = [](const H5Reader& h, const char* name) { return h.read_matrix<double>(name, 2, 5).data; };
+  const std::vector<double> imax_d = doubles(d, "/impulse_max"), imax_a = doubles(a, "/impulse_max");
+  const std::vector<double> fl_d = doubles(d, "/floquet_max"), fl_a = doubles(a, "/floquet_max");
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_NEAR(imax_d[i], imax_a[i], 1e-9 * std::abs(imax_a[i])) << i;
+    EXPECT_GE(fl_a[i], fl_d[i] - 1e-9) << i;
+  }
+}
+
 } // namespace
 } // namespace vs::test

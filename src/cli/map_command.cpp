@@ -82,6 +82,8 @@ Command add_map_command(CLI::App& app) {
       app.add_subcommand("map", "2-D chart of period, impacts and Lyapunov exponent over (omega*, parameter)");
   opt->params.add_to(*sub);
   opt->run.add_to(*sub);
+  sub->add_flag("--all-modes", opt->run.all_modes,
+                "propagate and analyze the modes nothing excites too (default: dropped; docs/model-selection.md)");
   sub->add_option("--x", opt->x, "omega:MIN:MAX:NX")->required();
   sub->add_option("--y", opt->y, "PARAM:MIN:MAX:NY")->required();
   sub->add_option("--out", opt->out, "output HDF5 file (docs/sweep-schema.md)")->required();

@@ -21,7 +21,7 @@ struct ModalSource {
 struct RunOptions {
   int transient = 100, record = 50, steps = 32, threads = 0;
   std::string precision = "double", target = "best", modal_file;
-  bool all_modes = false; ///< sweep's --all-modes (the other commands never drop modes)
+  bool all_modes = false; ///< --all-modes (sweep, map): propagate the modes nothing excites too
 
   void add_to(CLI::App& app);
   /// Validated kernel settings; throws UsageError. With allow_auto, --precision auto is accepted (and gives Double:
