@@ -98,6 +98,8 @@ struct LaneResults {
 
 /// Appends the lanes of `part` after those of `all` (CSR offsets shifted).
 void append_results(LaneResults& all, const LaneResults& part);
+/// The same, taking over part's storage when `all` holds no lanes yet.
+void append_results(LaneResults& all, LaneResults&& part);
 
 /// Calls of the batch event handler (kernels/batch_events.hpp) by run_lanes in this process so far (diagnostic).
 int64_t batch_handler_calls();

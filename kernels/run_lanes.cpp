@@ -17,6 +17,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 namespace vs {
 
@@ -190,6 +191,12 @@ void append_results(LaneResults& all, const LaneResults& part) {
   cat(all.strobe, part.strobe);
   cat(all.strobe_state, part.strobe_state);
   all.modes_propagated = std::max(all.modes_propagated, part.modes_propagated);
+}
+
+void append_results(LaneResults& all, LaneResults&& part) {
+  if (all.offsets.size() > 1 || !all.status.empty()) return append_results(all, std::as_const(part));
+  all = std::move(part);
+  if (all.offsets.empty()) all.offsets.push_back(0);
 }
 
 int64_t run_lanes(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg,

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace vs {
 
@@ -136,7 +137,7 @@ SweepResult run_sweep(const ModalModel& model, const std::vector<LaneSpec>& lane
     RunControl control{&stop, nullptr};
     if (progress) control.progress = [&](int64_t done) { progress(first + done, n, elapsed()); };
     const int64_t ran = run_kernel(model, chunk_lanes, spec, part, starts ? &chunk_starts : nullptr, &control);
-    append_results(r.lanes, part);
+    append_results(r.lanes, std::move(part));
     r.lanes_done = first + ran;
     if (progress) progress(r.lanes_done, n, elapsed());
     if (ran < last - first) break;
