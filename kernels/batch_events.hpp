@@ -1,13 +1,15 @@
-// The event handler of one SIMD block's flagged lanes in lock step: f at the step ends, the exact evaluations of the
-// root search and of the step end, and the T-map switch run in SIMD across the lanes (one lane per slot); the
-// decisions (interval classification, Hermite start, Halley step) and the bookkeeping stay per lane, in the shared
-// per-lane code. Reference: handle_lane_step on each lane, bit for bit (the same operations in the same order).
+// The event handler of one SIMD block's flagged lanes in lock step: f at the step ends, the interval classification,
+// the Hermite start and Halley steps, the exact evaluations of the root search and of the step end, and the T-map
+// switch run in SIMD across the lanes (one lane per slot); the impact bookkeeping, grazing turns and the intervals that
+// need bisection stay per lane, in the shared per-lane code. Reference: handle_lane_step on each lane, bit for bit
+// (the same operations in the same order).
 #pragma once
 
 #include "kernels/exp_sincos_host.hpp"
 #include "kernels/lane_event_code.hpp"
 #include "kernels/lane_masks.hpp"
 #include "kernels/refresh_bound_batch.hpp"
+#include "kernels/undefined_operand_warnings.hpp"
 
 #include <xsimd/xsimd.hpp>
 
@@ -299,12 +301,7 @@ template <class T, class Arch> struct SampleBatch {
   }
 };
 
-// GCC 12 warns about the deliberately undefined pass-through operand of its own AVX-512 sqrt intrinsic.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+VS_UNDEFINED_OPERAND_WARNINGS_OFF
 // excluded (kernels/lane_event_code.hpp) of every slot, in the same operations.
 template <class T, class Arch>
 xsimd::batch_bool<T, Arch> excluded_slots(const SampleBatch<T, Arch>& a, const SampleBatch<T, Arch>& b,
@@ -337,9 +334,7 @@ xsimd::batch<T, Arch> cubic_max_slots(const xsimd::batch<T, Arch>& c0, const xsi
   return xsimd::select(t > zero && t < len, max_of(best, p(t)), best);
 }
 
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+VS_UNDEFINED_OPERAND_WARNINGS_ON
 
 // classify_interval (last = false) of every slot's interval [u, w] with lane limits (search_limits): the slots
 // whose interval has a root to locate into `root`, those clear of crossings into `clear` (the rest: Split).
@@ -546,11 +541,7 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
 
 namespace detail {
 
-#if defined(__GNUC__) && !defined(__clang__) // the AVX-512 sqrt intrinsic's undefined operand, as above
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+VS_UNDEFINED_OPERAND_WARNINGS_OFF
 // lane_step_admissible (kernels/lane_event_code.hpp) of the lanes of bit mask `lanes` at once: the admissible ones,
 // the others flagged as it flags them.
 template <class T, class Arch> uint32_t admissible_lanes(const LaneView<T>& b, uint32_t lanes) {
@@ -567,9 +558,7 @@ template <class T, class Arch> uint32_t admissible_lanes(const LaneView<T>& b, u
   for_each_lane(lanes & diverged, [&](int l) { b.status[l] = kLaneDiverged; });
   return lanes & finite & ~diverged;
 }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+VS_UNDEFINED_OPERAND_WARNINGS_ON
 
 } // namespace detail
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "kernels/exp_sincos.hpp"
+#include "kernels/undefined_operand_warnings.hpp"
 
 #include <xsimd/xsimd.hpp>
 
@@ -10,13 +11,7 @@
 
 namespace vs::kernel {
 
-// GCC 12 warns about the deliberately undefined pass-through operand of its own AVX-512 rounding intrinsics
-// (_mm512_undefined_pd), which xsimd's exp and sincos use.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+VS_UNDEFINED_OPERAND_WARNINGS_OFF
 /// exp and sincos of n entries in batches of T for instruction set Arch; entries up to the next whole batch
 /// are computed too and ignored (the arrays hold kModeSlots). Reference: xsimd's exp and sincos, 1-2 ulp of
 /// T.
@@ -32,9 +27,7 @@ template <class T, class Arch> inline void exp_sincos_batch(T* decay, T* angle, 
     bc.store_unaligned(c + i);
   }
 }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+VS_UNDEFINED_OPERAND_WARNINGS_ON
 
 template <class T> inline void exp_sincos_host(T* decay, T* angle, int n, T* e, T* s, T* c) {
   if constexpr (sizeof(T) > sizeof(double)) { // the long double reference: libm at full precision

@@ -3,6 +3,7 @@
 
 #include "kernels/lane_masks.hpp"
 #include "kernels/lane_view.hpp"
+#include "kernels/undefined_operand_warnings.hpp"
 
 #include <xsimd/xsimd.hpp>
 
@@ -11,12 +12,7 @@
 
 namespace vs::kernel {
 
-// GCC 12 warns about the deliberately undefined pass-through operand of its own AVX-512 sqrt intrinsic.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+VS_UNDEFINED_OPERAND_WARNINGS_OFF
 /// refresh_bound (kernels/lane_state.hpp) of all W lanes at once from the state x, v ([mode][lane]), or only of the
 /// lanes of `only` (bit l: lane l); the same arithmetic in the same order, so bit-identical to it lane by lane.
 template <class T, class Arch>
@@ -50,8 +46,6 @@ void refresh_bound_batch(const ModalView<T>& km, const LaneView<T>& b, const T* 
   put(b.margin, B(static_cast<T>(b.safety)) * curvature * h * h / B(T(8)));
   put(b.noise, B(std::max(static_cast<T>(b.resolution), 32 * std::numeric_limits<T>::epsilon())) * scale);
 }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+VS_UNDEFINED_OPERAND_WARNINGS_ON
 
 } // namespace vs::kernel
