@@ -72,34 +72,6 @@ template <class T, class Arch> struct LaneMath {
   static uint32_t bits(const M& m) { return LaneMasks<T, Arch>::bits(m); }    ///< LaneMasks::bits
 };
 
-/// Packing of the active lanes' entries of a [mode][lane] row into consecutive slots and back: AVX-512's compress
-/// and expand; other instruction sets have none (the caller packs lane by lane).
-template <class T, class Arch> struct RowPacking { static constexpr bool available = false; };
-#if defined(__AVX512F__)
-template <> struct RowPacking<double, xsimd::avx512f> {
-  static constexpr bool available = true;
-  using B = xsimd::batch<double, xsimd::avx512f>;
-  /// The lanes of mask k of v to out[0, popcount(k)); out[popcount(k), 8) is overwritten too.
-  static void compress(double* out, uint32_t k, const B& v) {
-    _mm512_storeu_pd(out, _mm512_maskz_compress_pd(static_cast<__mmask8>(k), v));
-  }
-  /// in[0, popcount(k)) to the lanes of mask k of row (the other lanes kept); reads in[0, 8).
-  static void expand(double* row, uint32_t k, const double* in) {
-    _mm512_store_pd(row, _mm512_mask_expand_pd(_mm512_load_pd(row), static_cast<__mmask8>(k), _mm512_loadu_pd(in)));
-  }
-};
-template <> struct RowPacking<float, xsimd::avx512f> {
-  static constexpr bool available = true;
-  using B = xsimd::batch<float, xsimd::avx512f>;
-  static void compress(float* out, uint32_t k, const B& v) {
-    _mm512_storeu_ps(out, _mm512_maskz_compress_ps(static_cast<__mmask16>(k), v));
-  }
-  static void expand(float* row, uint32_t k, const float* in) {
-    _mm512_store_ps(row, _mm512_mask_expand_ps(_mm512_load_ps(row), static_cast<__mmask16>(k), _mm512_loadu_ps(in)));
-  }
-};
-#endif
-
 // Lane l's state in buffers [mode][lane] (offset s) as the per-lane code's LaneState.
 template <class T>
 VS_HD void gather_lane(const T* x, const T* v, T s, T sp, T cp, int l, int n, int W, LaneState<T>& out) {
@@ -154,8 +126,9 @@ template <class T> void lane_exp_sincos(const LaneView<T>& b, T* decay, T* angle
 
 // EventLane::evaluate of the lanes of bit mask `active` (in1: the lanes in state 1): the state at offset z.t propagated
 // exactly from the origin (ox, ov at z.os) into (ax, av), f and its derivatives there into z.f, z.d, z.dd (phase at the
-// step start: sk, ck). The exp and sincos arguments of fewer than W active lanes are packed, so that the batches carry
-// no idle lanes; the other lanes compute with stale (finite) values and their results are not used.
+// step start: sk, ck). Below AVX-512 the exp and sincos arguments of fewer than W active lanes are packed lane by
+// lane, so that the batches carry no idle lanes; AVX-512 takes all W (packing them with compress and expand measured no
+// faster in double and 2 % slower in float). Idle lanes compute with stale (finite) values; their results go unused.
 template <class T, class Arch>
 void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, uint32_t active, T sk, T ck,
                     const typename LaneMath<T, Arch>::M& in1) {
@@ -166,7 +139,7 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, uint32_
   const B t = L::load(z.t), dt = t - L::load(z.os);
   const size_t ph = static_cast<size_t>(n) * W;
   const int count = std::popcount(active);
-  if (count == W) {
+  if (count == W || std::is_same_v<Arch, xsimd::avx512f>) {
     for (int i = 0; i < n; ++i) {
       const size_t at = static_cast<size_t>(i) * W;
       L::store(z.decay + at, -L::pick(in1, b.zw, at) * dt);
@@ -175,23 +148,6 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, uint32_
     L::store(z.decay + ph, B(T(0)));
     L::store(z.angle + ph, L::load(b.omega) * t);
     lane_exp_sincos(b, z.decay, z.angle, n1 * W, z.e, z.sn, z.cs);
-  } else if constexpr (RowPacking<T, Arch>::available) { // rows [mode][active lane], packed in SIMD
-    using P = RowPacking<T, Arch>;
-    const uint32_t k = active;
-    for (int i = 0; i < n; ++i) { // in increasing order: each row's overhang is overwritten by the next
-      const size_t at = static_cast<size_t>(i) * W;
-      P::compress(z.decay + i * count, k, -L::pick(in1, b.zw, at) * dt);
-      P::compress(z.angle + i * count, k, L::pick(in1, b.wd, at) * dt);
-    }
-    P::compress(z.decay + n * count, k, B(T(0)));
-    P::compress(z.angle + n * count, k, L::load(b.omega) * t);
-    lane_exp_sincos(b, z.decay, z.angle, count * n1, z.pe, z.psn, z.pcs);
-    for (int i = 0; i <= n; ++i) {
-      const size_t at = static_cast<size_t>(i) * W;
-      P::expand(z.e + at, k, z.pe + i * count);
-      P::expand(z.sn + at, k, z.psn + i * count);
-      P::expand(z.cs + at, k, z.pcs + i * count);
-    }
   } else {
     int lanes[W], a = 0;
     for_each_lane(active, [&](int l) { lanes[a++] = l; });
