@@ -1,10 +1,11 @@
-// The event code's exp and sincos in avx2 batches, for lanes that run on the avx2 target.
+// The event code's exp and sincos (kernels/exp_sincos_poly.hpp) in avx2 batches, for lanes that run on the avx2 target.
 #include "kernels/exp_sincos_host.hpp"
+#include "kernels/exp_sincos_poly.hpp"
 
 namespace vs::kernel {
 
 template <class T> void exp_sincos_avx2(T* decay, T* angle, int n, T* e, T* s, T* c) {
-  exp_sincos_batch<T, xsimd::fma3<xsimd::avx2>>(decay, angle, n, e, s, c);
+  exp_sincos_poly<T, xsimd::fma3<xsimd::avx2>>(decay, angle, n, e, s, c);
 }
 
 template void exp_sincos_avx2(float*, float*, int, float*, float*, float*);

@@ -37,9 +37,11 @@ template <class T> inline void exp_sincos_host(T* decay, T* angle, int n, T* e, 
   }
 }
 
-/// exp and sincos in AVX2+FMA batches (kernels/exp_sincos_avx2.cpp, compiled for that instruction set).
+/// exp_sincos_poly (kernels/exp_sincos_poly.hpp) in SSE2 batches (kernels/exp_sincos_sse2.cpp).
+template <class T> void exp_sincos_sse2(T* decay, T* angle, int n, T* e, T* s, T* c);
+/// exp_sincos_poly in AVX2+FMA batches (kernels/exp_sincos_avx2.cpp, compiled for that instruction set).
 template <class T> void exp_sincos_avx2(T* decay, T* angle, int n, T* e, T* s, T* c);
-/// exp and sincos in AVX-512F batches (kernels/exp_sincos_avx512.cpp, compiled for that instruction set).
+/// exp_sincos_poly in AVX-512F batches (kernels/exp_sincos_avx512.cpp, compiled for that instruction set).
 template <class T> void exp_sincos_avx512(T* decay, T* angle, int n, T* e, T* s, T* c);
 
 } // namespace vs::kernel

@@ -60,7 +60,7 @@ template <class T> struct LaneBlock {
   std::vector<double> strobe_ring;        ///< [lane][k][2N], k = period boundary modulo strobe
   std::vector<int32_t> strobe_ring_state; ///< [lane][k]
   SwitchHook on_switch = nullptr;         ///< if set, called on every switch of lane 0 (traces)
-  ExpSincosFn<T> exp_sincos = nullptr;    ///< the batch exp/sincos of the event code (null: SSE2, the reference)
+  ExpSincosFn<T> exp_sincos = nullptr;    ///< the batch exp/sincos of the event code (null: the SSE2 reference)
   void* switch_ctx = nullptr;
   aligned_vector<T> event_scratch; ///< buffers of the batch event handler (kernels/batch_events.hpp)
   int64_t batch_calls = 0;         ///< calls of the batch event handler since init (diagnostic)

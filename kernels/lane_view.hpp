@@ -66,7 +66,8 @@ template <class T> struct LaneView {
   double* strobe_ring = nullptr;        ///< [lane][k][2N]
   int32_t* strobe_ring_state = nullptr; ///< [lane][k]
   SwitchHook on_switch = nullptr;       ///< host only
-  ExpSincosFn<T> exp_sincos = nullptr;  ///< host only: the target's batch exp/sincos (null: SSE2, or the GPU's)
+  ExpSincosFn<T> exp_sincos =
+      nullptr; ///< host only: the target's exp_sincos_poly (null: the SSE2 reference, or the GPU's)
   void* switch_ctx = nullptr;
   T* event_scratch = nullptr;     ///< host only: the batch event handler's buffers (kernels/batch_events.hpp)
   int64_t* batch_calls = nullptr; ///< host only, if set: counts the batch event handler's calls

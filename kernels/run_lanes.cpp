@@ -62,6 +62,7 @@ template <class T> kernel::ExpSincosFn<T> exp_sincos_function(Target t) {
     return nullptr;
   } else {
     switch (t) {
+    case Target::SSE2: return &kernel::exp_sincos_sse2<T>;
     case Target::AVX2: return &kernel::exp_sincos_avx2<T>;
     case Target::AVX512: return &kernel::exp_sincos_avx512<T>;
     default: return nullptr;

@@ -1,9 +1,11 @@
-// The event code's exp and sincos (kernels/exp_sincos_host.hpp) on every compiled target, float and double,
-// against long double libm. Input range: what the event code passes, decay in [-60, 0] and angle in [-400,
-// 400] rad (mode frequency times a step, the excitation phase). Allowed error: exp 1.5 ulp of T relative; sin
-// and cos 1.5 ulp of T of max(|result|, 1/4) (absolute near their zeros, where the reduced argument's
-// rounding sets the error).
+// The event code's exp and sincos on every compiled target, float and double, against long double libm: the SSE2
+// reference (kernels/exp_sincos_host.hpp) and each target's exp_sincos_poly (kernels/exp_sincos_poly.hpp). Input range:
+// what the event code passes, decay in [-60, 0] and angle in [-400, 400] rad (mode frequency times a step, the
+// excitation phase), and for exp_sincos_poly its polynomials' whole range. Allowed error: exp 1.5 ulp of T relative;
+// sin and cos 1.5 ulp of T of max(|result|, 1/4) (absolute near their zeros, where the reduced argument's rounding sets
+// the error).
 #include "kernels/exp_sincos_host.hpp"
+#include "kernels/exp_sincos_poly.hpp"
 #include "kernels/kernel_api.hpp"
 
 #include <gtest/gtest.h>
@@ -19,9 +21,10 @@ namespace {
 
 template <class T> using Fn = void (*)(T*, T*, int, T*, T*, T*);
 
-// The batch exp/sincos of target t (SSE2 for the scalar and SSE2 targets: the reference the others replace).
+// The batch exp/sincos of target t (the scalar target: the reference the others replace).
 template <class T> Fn<T> function_of(Target t) {
   switch (t) {
+  case Target::SSE2: return &kernel::exp_sincos_sse2<T>;
   case Target::AVX2: return &kernel::exp_sincos_avx2<T>;
   case Target::AVX512: return &kernel::exp_sincos_avx512<T>;
   default: return &kernel::exp_sincos_host<T>;
@@ -29,10 +32,13 @@ template <class T> Fn<T> function_of(Target t) {
 }
 
 // Largest error in units of T's epsilon over 20000 random arguments, in calls of 1 to kModeSlots - 1 entries
-// (so the tails of every batch width are exercised): {exp, sin, cos}.
-template <class T> std::vector<double> max_errors(Fn<T> f) {
+// (so the tails of every batch width are exercised): {exp, sin, cos}. whole_range: a quarter of them over
+// exp_sincos_poly's whole polynomial range (the reference's exp overflows early, near 709.4 in double).
+template <class T> std::vector<double> max_errors(Fn<T> f, bool whole_range) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> dec(-60, 0), ang(-400, 400);
+  using K = kernel::PolyConstants<T>;
+  std::uniform_real_distribution<double> wide_dec(K::exp_lo, K::exp_hi), wide_ang(-K::angle_max, K::angle_max);
   std::uniform_int_distribution<int> count(1, kernel::kModeSlots - 1);
   std::vector<double> worst(3, 0);
   const long double eps = std::numeric_limits<T>::epsilon();
@@ -41,10 +47,11 @@ template <class T> std::vector<double> max_errors(Fn<T> f) {
     alignas(64) T decay[kernel::kModeSlots], angle[kernel::kModeSlots], e[kernel::kModeSlots], s[kernel::kModeSlots],
         c[kernel::kModeSlots];
     for (int i = 0; i < n; ++i) {
-      // Every fourth argument small (|x| < 1e-3): a Taylor-step-sized offset.
-      const bool small = (done + i) % 4 == 0;
-      decay[i] = static_cast<T>(small ? dec(rng) * 1e-5 : dec(rng));
-      angle[i] = static_cast<T>(small ? ang(rng) * 1e-6 : ang(rng));
+      // Every fourth argument small (|x| < 1e-3): a Taylor-step-sized offset; every fourth over the whole range of
+      // exp_sincos_poly's polynomials.
+      const int kind = (done + i) % 4 == 1 && !whole_range ? 2 : (done + i) % 4;
+      decay[i] = static_cast<T>(kind == 0 ? dec(rng) * 1e-5 : kind == 1 ? wide_dec(rng) : dec(rng));
+      angle[i] = static_cast<T>(kind == 0 ? ang(rng) * 1e-6 : kind == 1 ? wide_ang(rng) : ang(rng));
     }
     f(decay, angle, n, e, s, c);
     for (int i = 0; i < n; ++i) {
@@ -61,7 +68,7 @@ template <class T> std::vector<double> max_errors(Fn<T> f) {
 
 template <class T> void check_every_target(const char* type) {
   for (Target t : available_targets()) {
-    const std::vector<double> err = max_errors<T>(function_of<T>(t));
+    const std::vector<double> err = max_errors<T>(function_of<T>(t), t != Target::Scalar);
     EXPECT_LE(err[0], 1.5) << type << " exp on " << target_name(t);
     EXPECT_LE(err[1], 1.5) << type << " sin on " << target_name(t);
     EXPECT_LE(err[2], 1.5) << type << " cos on " << target_name(t);
@@ -74,6 +81,50 @@ TEST(ExpSincos, DoubleWithinOneAndAHalfUlpOnEveryTarget) {
 
 TEST(ExpSincos, FloatWithinOneAndAHalfUlpOnEveryTarget) {
   check_every_target<float>("float");
+}
+
+// Whether x is within 1.5 ulp of T of the long double reference r, relative to max(|r|, floor); NaN where r is
+// NaN, exactly r rounded to T where that is 0 or infinite.
+template <class T> bool near_reference(T x, long double r, long double floor) {
+  if (std::isnan(r)) return std::isnan(x);
+  if (static_cast<T>(r) == 0 || std::isinf(static_cast<T>(r))) return x == static_cast<T>(r);
+  return std::abs(x - r) <= 1.5L * std::numeric_limits<T>::epsilon() * std::max(std::abs(r), floor);
+}
+
+// exp_sincos_poly with arguments outside the polynomial range (their batch takes xsimd's exp or sincos) among
+// in-range ones: every result within 1.5 ulp of libm in long double; underflow to 0, overflow to infinity and NaN
+// as libm.
+template <class T> void check_outside_range(const char* type) {
+  constexpr int n = kernel::kModeSlots - 3;
+  const T huge_angle = std::is_same_v<T, float> ? T(5000.5) : T(3.0e6), inf = std::numeric_limits<T>::infinity();
+  const T low = std::is_same_v<T, float> ? T(-110) : T(-800), high = std::is_same_v<T, float> ? T(89) : T(710);
+  const T near_high = std::is_same_v<T, float> ? T(88.5) : T(709.5); // finite, where the reference overflows
+  for (Target t : available_targets()) {
+    if (t == Target::Scalar) continue; // the reference
+    alignas(64) T decay[kernel::kModeSlots], angle[kernel::kModeSlots], e[kernel::kModeSlots], s[kernel::kModeSlots],
+        c[kernel::kModeSlots];
+    for (int i = 0; i < n; ++i) decay[i] = T(-0.37) * T(i), angle[i] = T(1.9) * T(i) - T(20);
+    decay[3] = low, decay[7] = high, decay[8] = near_high, decay[11] = std::numeric_limits<T>::quiet_NaN();
+    decay[12] = -inf;
+    angle[4] = huge_angle, angle[9] = -huge_angle, angle[13] = std::numeric_limits<T>::quiet_NaN(), angle[14] = inf;
+    function_of<T>(t)(decay, angle, n, e, s, c);
+    for (int i = 0; i < n; ++i) {
+      const long double d = decay[i], a = angle[i];
+      EXPECT_TRUE(near_reference(e[i], std::exp(d), 0.0L)) << type << " exp(" << d << ") on " << target_name(t);
+      EXPECT_TRUE(near_reference(s[i], std::isinf(a) ? NAN : std::sin(a), 0.25L)) << type << " sin(" << a << ")";
+      EXPECT_TRUE(near_reference(c[i], std::isinf(a) ? NAN : std::cos(a), 0.25L)) << type << " cos(" << a << ")";
+    }
+    EXPECT_EQ(e[3], T(0)) << type << " underflow on " << target_name(t);
+    EXPECT_EQ(e[7], inf) << type << " overflow on " << target_name(t);
+  }
+}
+
+TEST(ExpSincos, DoubleOutsideThePolynomialRangeAsLibm) {
+  check_outside_range<double>("double");
+}
+
+TEST(ExpSincos, FloatOutsideThePolynomialRangeAsLibm) {
+  check_outside_range<float>("float");
 }
 
 } // namespace

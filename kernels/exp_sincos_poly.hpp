@@ -1,0 +1,151 @@
+// exp and sincos of the event code's arguments in SIMD batches without division or branches in range: Cody-Waite
+// reduction by ln 2 and pi/2 with exactly multiplied split constants, Taylor polynomials on the reduced interval,
+// the power of two and the quadrant taken from the bits of the rounded multiple. Slots with arguments outside the
+// range take xsimd's exp and sincos (the reference, kernels/exp_sincos_host.hpp).
+#pragma once
+
+#include "kernels/exp_sincos.hpp"
+#include "kernels/undefined_operand_warnings.hpp"
+
+#include <xsimd/xsimd.hpp>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace vs::kernel {
+
+/// The constants of exp_sincos_poly per precision: reduction splits (hi parts with trailing zero bits, so that the
+/// product with any multiple in range is exact), the rounding shift 1.5 2^mantissa, the ranges handled without the
+/// fallback and the Taylor coefficients (highest first) of the reduced functions.
+template <class T> struct PolyConstants;
+
+template <> struct PolyConstants<double> {
+  using Int = int64_t;
+  static constexpr int mantissa = 52, bias = 1023;
+  static constexpr double shift = 0x1.8p52;
+  static constexpr double inv_ln2 = 0x1.71547652b82fep+0, ln2_hi = 0x1.62e42fefa3800p-1, ln2_lo = 0x1.ef35793c76730p-45;
+  static constexpr double exp_lo = -708.0, exp_hi = 709.78; ///< multiples -1021 .. 1024: 2^(k-1) normal
+  static constexpr double two_over_pi = 0x1.45f306dc9c883p-1;
+  static constexpr double pio2_1 = 0x1.921fb54400000p+0, pio2_2 = 0x1.0b4611a600000p-34, pio2_3 = 0x1.3198a2e037073p-69;
+  static constexpr double angle_max = 1.0e4; ///< k pio2_1, k pio2_2 exact below 2^20; 1.2 ulp up to here
+  // exp(r) = 1 + r (1 + r / 2 + ... + r^12 / 13!) on |r| <= ln 2 / 2: remainder below 4e-18 relative.
+  static constexpr double exp_c[] = {
+      1.0 / 6227020800, 1.0 / 479001600, 1.0 / 39916800, 1.0 / 3628800, 1.0 / 362880, 1.0 / 40320, 1.0 / 5040,
+      1.0 / 720,        1.0 / 120,       1.0 / 24,       1.0 / 6,       1.0 / 2,      1.0};
+  // sin(r) = r + r^3 S(r^2) up to r^15, cos(r) = 1 + r^2 C(r^2) up to r^16 on |r| <= pi / 4: remainders below
+  // 5e-17 and 3e-18 absolute.
+  static constexpr double sin_c[] = {-1.0 / 1307674368000, 1.0 / 6227020800, -1.0 / 39916800, 1.0 / 362880,
+                                     -1.0 / 5040,          1.0 / 120,        -1.0 / 6};
+  static constexpr double cos_c[] = {1.0 / 20922789888000, -1.0 / 87178291200, 1.0 / 479001600, -1.0 / 3628800,
+                                     1.0 / 40320,          -1.0 / 720,         1.0 / 24,        -1.0 / 2};
+};
+
+template <> struct PolyConstants<float> {
+  using Int = int32_t;
+  static constexpr int mantissa = 23, bias = 127;
+  static constexpr float shift = 0x1.8p23f;
+  static constexpr float inv_ln2 = 0x1.715476p+0f, ln2_hi = 0x1.62e4p-1f, ln2_lo = 0x1.7f7d1cp-20f;
+  static constexpr float exp_lo = -86.5f, exp_hi = 88.72f; ///< multiples -125 .. 128
+  static constexpr float two_over_pi = 0x1.45f306p-1f;
+  static constexpr float pio2_1 = 0x1.921p+0f, pio2_2 = 0x1.f6ap-13f, pio2_3 = 0x1.110b46p-26f;
+  static constexpr float angle_max = 3000.0f; ///< quadrant multiples below 2^11
+  // exp up to r^7 (remainder below 6e-9 relative), sin up to r^9 and cos up to r^10 (below 3e-9 absolute).
+  static constexpr float exp_c[] = {1.0f / 5040, 1.0f / 720, 1.0f / 120, 1.0f / 24, 1.0f / 6, 1.0f / 2, 1.0f};
+  static constexpr float sin_c[] = {1.0f / 362880, -1.0f / 5040, 1.0f / 120, -1.0f / 6};
+  static constexpr float cos_c[] = {-1.0f / 3628800, 1.0f / 40320, -1.0f / 720, 1.0f / 24, -1.0f / 2};
+};
+
+namespace detail {
+
+// c[0] x^(N-1) + ... + c[N-1] by Horner's rule (Estrin's scheme measured slower: the batches are independent, so
+// the loop is bound by throughput, not by the chain's latency).
+template <class B, class T, size_t N> B poly(const B& x, const T (&c)[N]) {
+  B p(c[0]);
+#pragma GCC unroll 16
+  for (size_t i = 1; i < N; ++i) p = xsimd::fma(p, x, B(c[i]));
+  return p;
+}
+
+} // namespace detail
+
+VS_UNDEFINED_OPERAND_WARNINGS_OFF
+/// exp(d) for d in [exp_lo, exp_hi]. Reference: libm in long double; allowed error 1.5 ulp of T relative.
+template <class T, class Arch> inline xsimd::batch<T, Arch> exp_poly(const xsimd::batch<T, Arch>& d) {
+  using K = PolyConstants<T>;
+  using B = xsimd::batch<T, Arch>;
+  using I = xsimd::batch<typename K::Int, Arch>;
+  const B shift(K::shift);
+  const B t = xsimd::fma(d, B(K::inv_ln2), shift); // k = round(d / ln 2) in the low bits of t
+  const B k = t - shift;
+  B r = xsimd::fnma(k, B(K::ln2_hi), d);
+  r = xsimd::fnma(k, B(K::ln2_lo), r);
+  const B p = xsimd::fma(r, detail::poly(r, K::exp_c), B(T(1)));
+  const I scale = ((xsimd::bitwise_cast<I>(t) - xsimd::bitwise_cast<I>(shift)) + I(K::bias - 1)) << K::mantissa;
+  return (p + p) * xsimd::bitwise_cast<B>(scale); // 2^(k-1) 2 p: one rounding, up to the overflow threshold
+}
+
+/// sin(a) into s and cos(a) into c for |a| <= angle_max. Reference: libm in long double; allowed error 1.5 ulp of T
+/// of max(|result|, 1/4).
+template <class T, class Arch>
+inline void sincos_poly(const xsimd::batch<T, Arch>& a, xsimd::batch<T, Arch>& s, xsimd::batch<T, Arch>& c) {
+  using K = PolyConstants<T>;
+  using B = xsimd::batch<T, Arch>;
+  using I = xsimd::batch<typename K::Int, Arch>;
+  constexpr int top = 8 * static_cast<int>(sizeof(T)) - 1; // the sign bit
+  const B shift(K::shift), one(T(1));
+  const B t = xsimd::fma(a, B(K::two_over_pi), shift); // quadrant k = round(a 2 / pi) in the low bits of t
+  const B k = t - shift;
+  B r = xsimd::fnma(k, B(K::pio2_1), a);
+  r = xsimd::fnma(k, B(K::pio2_2), r);
+  r = xsimd::fnma(k, B(K::pio2_3), r);
+  const B z = r * r;
+  const B sr = xsimd::fma(r * z, detail::poly(z, K::sin_c), r);
+  const B cr = xsimd::fma(z, detail::poly(z, K::cos_c), one);
+  const I q = xsimd::bitwise_cast<I>(t);
+  const I sign(static_cast<typename K::Int>(typename std::make_unsigned<typename K::Int>::type(1) << top));
+  // k odd: sine and cosine swap; bit 1 of k (of k + 1) is the sign of sin (of cos).
+  const auto odd = xsimd::bitwise_cast<B>((q << top) | xsimd::bitwise_cast<I>(one)) < B(T(0));
+  const B sign_s = xsimd::bitwise_cast<B>((q << (top - 1)) & sign);
+  const B sign_c = xsimd::bitwise_cast<B>(((q + I(1)) << (top - 1)) & sign);
+  s = xsimd::select(odd, cr, sr) ^ sign_s;
+  c = xsimd::select(odd, sr, cr) ^ sign_c;
+}
+
+/// exp(d) into e and sin(a), cos(a) into s, c for one batch, any arguments: exp_poly and sincos_poly where they
+/// apply, xsimd's exp and sincos in the other slots (outside the range, NaN), so that no slot's result depends on
+/// another's argument.
+template <class T, class Arch>
+inline void exp_sincos_poly_batch(const xsimd::batch<T, Arch>& d, const xsimd::batch<T, Arch>& a,
+                                  xsimd::batch<T, Arch>& e, xsimd::batch<T, Arch>& s, xsimd::batch<T, Arch>& c) {
+  using K = PolyConstants<T>;
+  using B = xsimd::batch<T, Arch>;
+  const B zero(T(0));
+  const auto exp_in = d >= B(K::exp_lo) && d <= B(K::exp_hi);
+  e = exp_poly<T, Arch>(xsimd::select(exp_in, d, zero));
+  if (!xsimd::all(exp_in)) e = xsimd::select(exp_in, e, xsimd::exp(d));
+  const auto angle_in = xsimd::abs(a) <= B(K::angle_max);
+  sincos_poly<T, Arch>(xsimd::select(angle_in, a, zero), s, c);
+  if (!xsimd::all(angle_in)) {
+    const auto [bs, bc] = xsimd::sincos(a);
+    s = xsimd::select(angle_in, s, bs), c = xsimd::select(angle_in, c, bc);
+  }
+}
+
+/// exp_sincos_host's contract (e = exp(decay), s, c = sin, cos(angle) for i < n; entries up to the next whole batch
+/// computed too and ignored) in batches of exp_sincos_poly_batch for instruction set Arch.
+template <class T, class Arch> inline void exp_sincos_poly(T* decay, T* angle, int n, T* e, T* s, T* c) {
+  using B = xsimd::batch<T, Arch>;
+  constexpr int w = static_cast<int>(B::size);
+  static_assert(kModeSlots % w == 0, "mode slots must be whole batches");
+  for (int i = n; i % w != 0; ++i) decay[i] = angle[i] = 0;
+  for (int i = 0; i < n; i += w) {
+    B be, bs, bc;
+    exp_sincos_poly_batch<T, Arch>(B::load_unaligned(decay + i), B::load_unaligned(angle + i), be, bs, bc);
+    be.store_unaligned(e + i);
+    bs.store_unaligned(s + i);
+    bc.store_unaligned(c + i);
+  }
+}
+VS_UNDEFINED_OPERAND_WARNINGS_ON
+
+} // namespace vs::kernel
