@@ -121,11 +121,15 @@ inline void exp_sincos_poly_batch(const xsimd::batch<T, Arch>& d, const xsimd::b
   using B = xsimd::batch<T, Arch>;
   const B zero(T(0));
   const auto exp_in = d >= B(K::exp_lo) && d <= B(K::exp_hi);
-  e = exp_poly<T, Arch>(xsimd::select(exp_in, d, zero));
-  if (!xsimd::all(exp_in)) e = xsimd::select(exp_in, e, xsimd::exp(d));
+  if (xsimd::all(exp_in))
+    e = exp_poly<T, Arch>(d);
+  else
+    e = xsimd::select(exp_in, exp_poly<T, Arch>(xsimd::select(exp_in, d, zero)), xsimd::exp(d));
   const auto angle_in = xsimd::abs(a) <= B(K::angle_max);
-  sincos_poly<T, Arch>(xsimd::select(angle_in, a, zero), s, c);
-  if (!xsimd::all(angle_in)) {
+  if (xsimd::all(angle_in)) {
+    sincos_poly<T, Arch>(a, s, c);
+  } else {
+    sincos_poly<T, Arch>(xsimd::select(angle_in, a, zero), s, c);
     const auto [bs, bc] = xsimd::sincos(a);
     s = xsimd::select(angle_in, s, bs), c = xsimd::select(angle_in, c, bc);
   }
