@@ -64,6 +64,8 @@ if(BENCH_SOURCES)
   # The machine-peak loop once per instruction set; bench/bench_peak.cpp picks among them at run time.
   set_source_files_properties(bench/peak_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   set_source_files_properties(bench/peak_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+  set_source_files_properties(bench/xsimd_exp_sincos_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(bench/xsimd_exp_sincos_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
   target_link_libraries(vibrosweep_bench PRIVATE vibrosweep_core benchmark::benchmark Boost::headers)
 endif()
 
