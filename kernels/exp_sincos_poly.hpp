@@ -1,10 +1,11 @@
-// exp and sincos of the event code's arguments in SIMD batches without division or branches in range: Cody-Waite
+// exp and sincos of the event code's arguments in SIMD batches without division, one range test each: Cody-Waite
 // reduction by ln 2 and pi/2 with exactly multiplied split constants, Taylor polynomials on the reduced interval,
 // the power of two and the quadrant taken from the bits of the rounded multiple. Slots with arguments outside the
 // range take xsimd's exp and sincos (the reference, kernels/exp_sincos_host.hpp).
 #pragma once
 
 #include "kernels/exp_sincos.hpp"
+#include "kernels/exp_sincos_host.hpp"
 #include "kernels/undefined_operand_warnings.hpp"
 
 #include <xsimd/xsimd.hpp>
@@ -135,20 +136,13 @@ inline void exp_sincos_poly_batch(const xsimd::batch<T, Arch>& d, const xsimd::b
   }
 }
 
-/// exp_sincos_host's contract (e = exp(decay), s, c = sin, cos(angle) for i < n; entries up to the next whole batch
-/// computed too and ignored) in batches of exp_sincos_poly_batch for instruction set Arch.
+/// The exp/sincos contract (kernels/exp_sincos_host.hpp) in batches of exp_sincos_poly_batch for instruction set
+/// Arch.
 template <class T, class Arch> inline void exp_sincos_poly(T* decay, T* angle, int n, T* e, T* s, T* c) {
   using B = xsimd::batch<T, Arch>;
-  constexpr int w = static_cast<int>(B::size);
-  static_assert(kModeSlots % w == 0, "mode slots must be whole batches");
-  for (int i = n; i % w != 0; ++i) decay[i] = angle[i] = 0;
-  for (int i = 0; i < n; i += w) {
-    B be, bs, bc;
-    exp_sincos_poly_batch<T, Arch>(B::load_unaligned(decay + i), B::load_unaligned(angle + i), be, bs, bc);
-    be.store_unaligned(e + i);
-    bs.store_unaligned(s + i);
-    bc.store_unaligned(c + i);
-  }
+  exp_sincos_rows<T, Arch>(decay, angle, n, e, s, c, [](const B& d, const B& a, B& be, B& bs, B& bc) {
+    exp_sincos_poly_batch<T, Arch>(d, a, be, bs, bc);
+  });
 }
 VS_UNDEFINED_OPERAND_WARNINGS_ON
 

@@ -119,6 +119,39 @@ template <class T> void check_outside_range(const char* type) {
   }
 }
 
+// exp_sincos_poly: every slot's results are those of its own arguments, whatever the other slots hold (an
+// out-of-range or NaN neighbour sends only its own slot to the fallback), bit for bit.
+template <class T> void check_slots_independent(const char* type) {
+  constexpr int n = kernel::kModeSlots - 5;
+  const T outside[] = {std::numeric_limits<T>::quiet_NaN(), T(-1e4), T(1e4), std::numeric_limits<T>::infinity()};
+  for (Target t : available_targets()) {
+    if (t == Target::Scalar) continue;
+    alignas(64) T decay[kernel::kModeSlots], angle[kernel::kModeSlots], e[kernel::kModeSlots], s[kernel::kModeSlots],
+        c[kernel::kModeSlots], e2[kernel::kModeSlots], s2[kernel::kModeSlots], c2[kernel::kModeSlots];
+    for (int i = 0; i < n; ++i) decay[i] = T(-0.013) * T(i), angle[i] = T(0.77) * T(i) - T(9);
+    function_of<T>(t)(decay, angle, n, e, s, c);
+    for (int j = 0; j < n; j += 7) {
+      alignas(64) T d2[kernel::kModeSlots], a2[kernel::kModeSlots];
+      std::copy(decay, decay + n, d2), std::copy(angle, angle + n, a2);
+      d2[j] = outside[j % 4], a2[j] = outside[(j + 1) % 4] * T(100);
+      function_of<T>(t)(d2, a2, n, e2, s2, c2);
+      for (int i = 0; i < n; ++i) {
+        if (i == j) continue;
+        ASSERT_TRUE(e2[i] == e[i] && s2[i] == s[i] && c2[i] == c[i])
+            << type << " slot " << i << " with slot " << j << " outside, on " << target_name(t);
+      }
+    }
+  }
+}
+
+TEST(ExpSincos, DoubleSlotsIndependentOfEachOther) {
+  check_slots_independent<double>("double");
+}
+
+TEST(ExpSincos, FloatSlotsIndependentOfEachOther) {
+  check_slots_independent<float>("float");
+}
+
 TEST(ExpSincos, DoubleOutsideThePolynomialRangeAsLibm) {
   check_outside_range<double>("double");
 }
