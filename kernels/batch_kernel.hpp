@@ -27,8 +27,22 @@ template <class T, class Arch> struct Vec {
   static constexpr int width = static_cast<int>(type::size);
   static type load(const T* p) { return type::load_aligned(p); }
   static void store(T* p, const type& v) { v.store_aligned(p); }
-  static type fma(const type& a, const type& b, const type& c) { return xsimd::fma(a, b, c); }
-  static bool all_negative(const type& a, const type& b) { return xsimd::all((a < type(T(0))) & (b < type(T(0)))); }
+  /// a * b + c rounded once: xsimd 8.1 has no AVX-512 fma (its generic one is a multiply and an add, which the arch
+  /// files' -ffp-contract=off keeps apart), so AVX-512 takes the intrinsic.
+  static type fma(const type& a, const type& b, const type& c) {
+#if defined(__AVX512F__)
+    if constexpr (std::is_same_v<Arch, xsimd::avx512f>) {
+      if constexpr (std::is_same_v<T, double>)
+        return _mm512_fmadd_pd(a, b, c);
+      else
+        return _mm512_fmadd_ps(a, b, c);
+    }
+#endif
+    return xsimd::fma(a, b, c);
+  }
+  static bool all_negative(const type& a, const type& b) {
+    return xsimd::all((a < type(T(0))) & (b < type(T(0))));
+  }
 };
 
 /// Observer of run_block that does nothing (the sweep's case).
