@@ -167,6 +167,9 @@ template <class T> LaneView<T> LaneBlock<T>::view() {
 }
 
 template <class T> void LaneBlock<T>::period_boundary(const KernelModel<T>& km, int m, bool flip, bool refresh) {
+  // The per-lane work's three parts (kernels/lane_state.hpp): without any, the view is not worth building.
+  const bool renormalize = nt == 1 && m > 0, sample = strobe > 0 && m > periods - strobe;
+  if (!renormalize && !sample && !(refresh && m < periods)) return;
   const LaneView<T> v = view();
   const ModalView<T> mv = km.view();
   for (int l = 0; l < W; ++l) kernel::period_boundary(mv, v, l, m, flip, refresh);
