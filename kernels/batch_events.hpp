@@ -439,8 +439,8 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
   using B = typename L::B;
   constexpr int W = L::W;
   const int n = b.n;
-  contact_q_lanes<T, Arch>(km, b, z, z.rx, z.rv);
-  for_each_lane(sw & st1, [&](int l) { // release: close the open contact
+  if (sw & st1) contact_q_lanes<T, Arch>(km, b, z, z.rx, z.rv); // only the closing contacts read it
+  for_each_lane(sw & st1, [&](int l) {                          // release: close the open contact
     const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k), ph.sin(k + 1), ph.cos(k + 1)};
     close_contact(lv, z.q[l], event_time(b, l, m, k, z.t[l], cfg), z.sp[l], z.cp[l], cfg);
   });
@@ -487,8 +487,8 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
   for_each_lane(sw, [&](int l) { ++b.switches[l]; });
   enter_other_states<T, Arch>(km, b, sw, st1);
   refresh_bound_batch<T, Arch>(km, b, z.ox, z.ov, L::from_bits(sw));
-  contact_q_lanes<T, Arch>(km, b, z, z.ox, z.ov);
-  for_each_lane(sw & ~st1, [&](int l) { // contact begins
+  if (sw & ~st1) contact_q_lanes<T, Arch>(km, b, z, z.ox, z.ov); // only the opening contacts read it
+  for_each_lane(sw & ~st1, [&](int l) {                          // contact begins
     open_contact(b, l, z.q[l], event_time(b, l, m, k, z.t[l], cfg), m, z.sp[l], z.cp[l]);
   });
 }
@@ -612,7 +612,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
               cpr = xsimd::select(r.taylor, c0 * ca - s0 * sa, c0);
       L::store(z.sp, xsimd::select(found, spr, L::load(z.sp)));
       L::store(z.cp, xsimd::select(found, cpr, L::load(z.cp)));
-      taylor_lanes<T, Arch>(b, z, steps, found, in1);
+      if (xsimd::any(found)) taylor_lanes<T, Arch>(b, z, steps, found, in1);
       act = r.next;
     }
     L::store(z.t, xsimd::select(started, L::load(tk.t), L::load(z.os)));
@@ -632,6 +632,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     L::store(tk.events, xsimd::select(started, L::load(tk.events) + one, L::load(tk.events)));
     moved |= roots;
   }
+  if (written == 0) return;
   const M put = L::from_bits(written);
   T* xo = b.x_write(flip);
   T* vo = b.v_write(flip);
