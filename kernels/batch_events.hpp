@@ -292,29 +292,39 @@ xsimd::batch<T, Arch> cubic_max_slots(const xsimd::batch<T, Arch>& c0, const xsi
 
 VS_UNDEFINED_OPERAND_WARNINGS_ON
 
-// classify_interval (last = false) of every slot's interval [u, w] with lane limits (search_limits): the slots
-// whose interval has a root to locate into `root`, those clear of crossings into `clear` (the rest: Split).
+// classify_interval (last = false) of the slots of `active`, interval [u, w] with lane limits (search_limits): the
+// slots whose interval has a root to locate into `root`, those clear of crossings into `clear` (the rest: Split). The
+// exclusion tests (square roots and divisions) run only if an active slot's decision needs them.
 template <class T, class Arch>
 void classify_slots(const LaneView<T>& b, const SampleBatch<T, Arch>& u, const SampleBatch<T, Arch>& w,
-                    xsimd::batch_bool<T, Arch>& root, xsimd::batch_bool<T, Arch>& clear) {
+                    const xsimd::batch_bool<T, Arch>& active, xsimd::batch_bool<T, Arch>& root,
+                    xsimd::batch_bool<T, Arch>& clear) {
   using B = xsimd::batch<T, Arch>;
+  using M = xsimd::batch_bool<T, Arch>;
   const B zero(T(0)), two(T(2)), eps(std::numeric_limits<T>::epsilon());
-  const B M = max_of(B::load_aligned(b.curvature), B(std::numeric_limits<T>::min())), J = B::load_aligned(b.jerk);
+  const B bound = max_of(B::load_aligned(b.curvature), B(std::numeric_limits<T>::min())), J = B::load_aligned(b.jerk);
   const B noise = B::load_aligned(b.noise), min_width = B::load_aligned(b.h) * B(T(64)) * eps;
   const B len = w.s - u.s, half = len / two;
   const auto narrow = len <= min_width;
   // Root side: monotone, or single_crossing.
-  const auto monotone = u.d > zero && w.d > zero && u.d + w.d > M * len;
+  const auto monotone = u.d > zero && w.d > zero && u.d + w.d > bound * len;
   const auto rising = min_of(u.d, u.d + half * (u.dd - J * half / two)) > zero &&
                       min_of(w.d, w.d - half * (w.dd + J * half / two)) > zero;
   const auto convex = u.dd - J * half > zero && w.dd - J * half > zero;
-  // Clear side: excluded, or excluded_cubic.
-  const B j6 = J / B(T(6));
-  const auto cubic = cubic_max_slots<T, Arch>(u.f - noise, u.d, u.dd / two, j6, half) < zero &&
-                     cubic_max_slots<T, Arch>(w.f - noise, -w.d, w.dd / two, j6, half) < zero;
   const auto empty = len <= zero, above = w.f > noise;
   root = !empty && above && (monotone || rising || convex || narrow);
-  clear = empty || (!above && (excluded_slots(u, w, M, noise) || cubic || narrow));
+  // Clear side: excluded, or excluded_cubic, for the active slots that are neither empty, above nor narrow.
+  const M open = active && !empty && !above && !narrow;
+  M excluded(false), cubic(false);
+  if (xsimd::any(open)) {
+    excluded = excluded_slots(u, w, bound, noise);
+    if (xsimd::any(open && !excluded)) {
+      const B j6 = J / B(T(6));
+      cubic = cubic_max_slots<T, Arch>(u.f - noise, u.d, u.dd / two, j6, half) < zero &&
+              cubic_max_slots<T, Arch>(w.f - noise, -w.d, w.dd / two, j6, half) < zero;
+    }
+  }
+  clear = empty || (!above && (excluded || cubic || narrow));
 }
 
 // bracket_guard (kernels/lane_event_code.hpp) of every slot's t in its bracket (lo, hi).
@@ -561,7 +571,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   LaneState<T> o, end;
   while (search != 0) {
     M is_root, is_clear; // classify every lane's interval; the searching lanes act on it
-    classify_slots<T, Arch>(b, S::load(tk.f0), S::load(tk.f1), is_root, is_clear);
+    classify_slots<T, Arch>(b, S::load(tk.f0), S::load(tk.f1), L::from_bits(search), is_root, is_clear);
     uint32_t roots = L::bits(is_root) & search;
     const uint32_t clears = L::bits(is_clear) & search & ~roots, splits = search & ~roots & ~clears;
     const uint32_t storms = roots & L::bits(L::load(tk.events) == B(T(kMaxEventsPerStep)));
