@@ -29,6 +29,7 @@ template <> struct PolyConstants<double> {
   static constexpr double two_over_pi = 0x1.45f306dc9c883p-1;
   static constexpr double pio2_1 = 0x1.921fb54400000p+0, pio2_2 = 0x1.0b4611a600000p-34, pio2_3 = 0x1.3198a2e037073p-69;
   static constexpr double angle_max = 1.0e4; ///< k pio2_1, k pio2_2 exact below 2^20; 1.2 ulp up to here
+  static constexpr double exp_small = 0.34, angle_small = 0.78; ///< below: the rounded multiple is 0
   // exp(r) = 1 + r (1 + r / 2 + ... + r^12 / 13!) on |r| <= ln 2 / 2: remainder below 4e-18 relative.
   static constexpr double exp_c[] = {
       1.0 / 6227020800, 1.0 / 479001600, 1.0 / 39916800, 1.0 / 3628800, 1.0 / 362880, 1.0 / 40320, 1.0 / 5040,
@@ -49,7 +50,8 @@ template <> struct PolyConstants<float> {
   static constexpr float exp_lo = -86.5f, exp_hi = 88.72f; ///< multiples -125 .. 128
   static constexpr float two_over_pi = 0x1.45f306p-1f;
   static constexpr float pio2_1 = 0x1.921p+0f, pio2_2 = 0x1.f6ap-13f, pio2_3 = 0x1.110b46p-26f;
-  static constexpr float angle_max = 3000.0f; ///< quadrant multiples below 2^11
+  static constexpr float angle_max = 3000.0f;                    ///< quadrant multiples below 2^11
+  static constexpr float exp_small = 0.34f, angle_small = 0.78f; ///< below: the rounded multiple is 0
   // exp up to r^7 (remainder below 6e-9 relative), sin up to r^9 and cos up to r^10 (below 3e-9 absolute).
   static constexpr float exp_c[] = {1.0f / 5040, 1.0f / 720, 1.0f / 120, 1.0f / 24, 1.0f / 6, 1.0f / 2, 1.0f};
   static constexpr float sin_c[] = {1.0f / 362880, -1.0f / 5040, 1.0f / 120, -1.0f / 6};
@@ -70,6 +72,20 @@ template <class B, class T, size_t N> B poly(const B& x, const T (&c)[N]) {
 } // namespace detail
 
 VS_UNDEFINED_OPERAND_WARNINGS_OFF
+/// exp(r) on the reduced interval |r| <= ln 2 / 2: the polynomial of exp_poly alone.
+template <class T, class Arch> inline xsimd::batch<T, Arch> exp_reduced(const xsimd::batch<T, Arch>& r) {
+  return xsimd::fma(r, detail::poly(r, PolyConstants<T>::exp_c), xsimd::batch<T, Arch>(T(1)));
+}
+
+/// sin(r) into s and cos(r) into c on the reduced interval |r| <= pi / 4: the polynomials of sincos_poly alone.
+template <class T, class Arch>
+inline void sincos_reduced(const xsimd::batch<T, Arch>& r, xsimd::batch<T, Arch>& s, xsimd::batch<T, Arch>& c) {
+  using K = PolyConstants<T>;
+  const xsimd::batch<T, Arch> z = r * r;
+  s = xsimd::fma(r * z, detail::poly(z, K::sin_c), r);
+  c = xsimd::fma(z, detail::poly(z, K::cos_c), xsimd::batch<T, Arch>(T(1)));
+}
+
 /// exp(d) for d in [exp_lo, exp_hi]. Reference: libm in long double; allowed error 1.5 ulp of T relative.
 template <class T, class Arch> inline xsimd::batch<T, Arch> exp_poly(const xsimd::batch<T, Arch>& d) {
   using K = PolyConstants<T>;
@@ -80,7 +96,7 @@ template <class T, class Arch> inline xsimd::batch<T, Arch> exp_poly(const xsimd
   const B k = t - shift;
   B r = xsimd::fnma(k, B(K::ln2_hi), d);
   r = xsimd::fnma(k, B(K::ln2_lo), r);
-  const B p = xsimd::fma(r, detail::poly(r, K::exp_c), B(T(1)));
+  const B p = exp_reduced<T, Arch>(r);
   const I scale = ((xsimd::bitwise_cast<I>(t) - xsimd::bitwise_cast<I>(shift)) + I(K::bias - 1)) << K::mantissa;
   return (p + p) * xsimd::bitwise_cast<B>(scale); // 2^(k-1) 2 p: one rounding, up to the overflow threshold
 }
@@ -99,9 +115,8 @@ inline void sincos_poly(const xsimd::batch<T, Arch>& a, xsimd::batch<T, Arch>& s
   B r = xsimd::fnma(k, B(K::pio2_1), a);
   r = xsimd::fnma(k, B(K::pio2_2), r);
   r = xsimd::fnma(k, B(K::pio2_3), r);
-  const B z = r * r;
-  const B sr = xsimd::fma(r * z, detail::poly(z, K::sin_c), r);
-  const B cr = xsimd::fma(z, detail::poly(z, K::cos_c), one);
+  B sr, cr;
+  sincos_reduced<T, Arch>(r, sr, cr);
   const I q = xsimd::bitwise_cast<I>(t);
   const I sign(static_cast<typename K::Int>(typename std::make_unsigned<typename K::Int>::type(1) << top));
   // k odd: sine and cosine swap; bit 1 of k (of k + 1) is the sign of sin (of cos).
@@ -114,7 +129,8 @@ inline void sincos_poly(const xsimd::batch<T, Arch>& a, xsimd::batch<T, Arch>& s
 
 /// exp(d) into e and sin(a), cos(a) into s, c for one batch, any arguments: exp_poly and sincos_poly where they
 /// apply, xsimd's exp and sincos in the other slots (outside the range, NaN), so that no slot's result depends on
-/// another's argument.
+/// another's argument. A batch whose arguments all reduce to multiple 0 (|d| <= exp_small, |a| <= angle_small: the
+/// low modes, the excitation phase over a step) skips the reduction, which would leave them unchanged: the same bits.
 template <class T, class Arch>
 inline void exp_sincos_poly_batch(const xsimd::batch<T, Arch>& d, const xsimd::batch<T, Arch>& a,
                                   xsimd::batch<T, Arch>& e, xsimd::batch<T, Arch>& s, xsimd::batch<T, Arch>& c) {
@@ -122,12 +138,16 @@ inline void exp_sincos_poly_batch(const xsimd::batch<T, Arch>& d, const xsimd::b
   using B = xsimd::batch<T, Arch>;
   const B zero(T(0));
   const auto exp_in = d >= B(K::exp_lo) && d <= B(K::exp_hi);
-  if (xsimd::all(exp_in))
+  if (xsimd::all(xsimd::abs(d) <= B(K::exp_small)))
+    e = exp_reduced<T, Arch>(d);
+  else if (xsimd::all(exp_in))
     e = exp_poly<T, Arch>(d);
   else
     e = xsimd::select(exp_in, exp_poly<T, Arch>(xsimd::select(exp_in, d, zero)), xsimd::exp(d));
   const auto angle_in = xsimd::abs(a) <= B(K::angle_max);
-  if (xsimd::all(angle_in)) {
+  if (xsimd::all(xsimd::abs(a) <= B(K::angle_small))) {
+    sincos_reduced<T, Arch>(a, s, c);
+  } else if (xsimd::all(angle_in)) {
     sincos_poly<T, Arch>(a, s, c);
   } else {
     sincos_poly<T, Arch>(xsimd::select(angle_in, a, zero), s, c);

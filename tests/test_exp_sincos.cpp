@@ -152,6 +152,44 @@ TEST(ExpSincos, FloatSlotsIndependentOfEachOther) {
   check_slots_independent<float>("float");
 }
 
+// exp_sincos_poly: batches whose arguments all reduce to multiple 0 skip the reduction; their results are those of
+// the same arguments in batches that take it (every other slot there holds a large argument), bit for bit.
+template <class T> void check_small_batches_as_reduced(const char* type) {
+  using K = kernel::PolyConstants<T>;
+  constexpr int n = kernel::kModeSlots - 1;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> dec(-K::exp_small, K::exp_small), ang(-K::angle_small, K::angle_small);
+  for (Target t : available_targets()) {
+    if (t == Target::Scalar) continue;
+    for (int round = 0; round < 200; ++round) {
+      alignas(64) T decay[kernel::kModeSlots], angle[kernel::kModeSlots], e[kernel::kModeSlots], s[kernel::kModeSlots],
+          c[kernel::kModeSlots], d2[kernel::kModeSlots], a2[kernel::kModeSlots], e2[kernel::kModeSlots],
+          s2[kernel::kModeSlots], c2[kernel::kModeSlots];
+      for (int i = 0; i < n; ++i) {
+        // A quarter at the ends of the small range, where a wrong bound would show.
+        const bool edge = round % 4 == 0;
+        decay[i] = static_cast<T>(edge ? (i % 2 ? 1 : -1) * K::exp_small : dec(rng));
+        angle[i] = static_cast<T>(edge ? (i % 3 ? 1 : -1) * K::angle_small : ang(rng));
+        d2[i] = i % 2 ? T(-3) - T(i) : decay[i];
+        a2[i] = i % 2 ? T(5) + T(i) : angle[i];
+      }
+      function_of<T>(t)(decay, angle, n, e, s, c);
+      function_of<T>(t)(d2, a2, n, e2, s2, c2);
+      for (int i = 0; i < n; i += 2)
+        ASSERT_TRUE(e2[i] == e[i] && s2[i] == s[i] && c2[i] == c[i])
+            << type << " slot " << i << " (" << decay[i] << ", " << angle[i] << ") on " << target_name(t);
+    }
+  }
+}
+
+TEST(ExpSincos, DoubleSmallArgumentsSkipTheReductionBitForBit) {
+  check_small_batches_as_reduced<double>("double");
+}
+
+TEST(ExpSincos, FloatSmallArgumentsSkipTheReductionBitForBit) {
+  check_small_batches_as_reduced<float>("float");
+}
+
 TEST(ExpSincos, DoubleOutsideThePolynomialRangeAsLibm) {
   check_outside_range<double>("double");
 }
