@@ -128,6 +128,24 @@ TEST_F(H5File, RoundTripsEveryTypeAndAttribute) {
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << "an HDF5 handle was left open";
 }
 
+// The byte shuffle before deflate: the values read back exactly, and a slowly varying double series (impact times
+// and impulses are such) takes less room than deflated alone.
+TEST_F(H5File, ShuffledChunksRoundTripAndCompressBetter) {
+  std::vector<double> series(60000);
+  for (std::size_t i = 0; i < series.size(); ++i)
+    series[i] = 1.0 + static_cast<double>(i) * 1e-3 + 0.1 * std::sin(static_cast<double>(i) * 0.37);
+  auto write = [&](const std::string& path, bool shuffle) {
+    H5Writer w(path);
+    w.write_vector("/s", series, {.chunk = 1 << 14, .deflate = 1, .shuffle = shuffle});
+    w.commit();
+    return fs::file_size(path);
+  };
+  const auto shuffled = write(file("shuffled.h5"), true), plain = write(file("plain.h5"), false);
+  EXPECT_EQ(H5Reader(file("shuffled.h5")).read_vector<double>("/s"), series);
+  EXPECT_EQ(H5Reader(file("plain.h5")).read_vector<double>("/s"), series);
+  EXPECT_LT(shuffled, plain);
+}
+
 TEST_F(H5File, ReadsWideningConversionsOnly) {
   const std::string path = file("conv.h5");
   {

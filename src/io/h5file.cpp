@@ -216,7 +216,8 @@ void H5Writer::write_array(const std::string& name, std::span<const T> v, std::s
   if (!space.ok() || !dcpl.ok()) throw fail_hdf5(path_, obj, "cannot describe the dataset");
   if (layout.chunk > 0 && count > 0) {
     const hsize_t chunk = std::min<hsize_t>(layout.chunk, count);
-    if (H5Pset_chunk(dcpl, 1, &chunk) < 0 || (layout.deflate > 0 && H5Pset_deflate(dcpl, layout.deflate) < 0))
+    if (H5Pset_chunk(dcpl, 1, &chunk) < 0 || (layout.deflate > 0 && layout.shuffle && H5Pset_shuffle(dcpl) < 0) ||
+        (layout.deflate > 0 && H5Pset_deflate(dcpl, layout.deflate) < 0))
       throw fail_hdf5(path_, obj, "cannot set chunking");
   }
   const Hid lcpl = intermediate_groups();

@@ -33,6 +33,7 @@ template <H5Scalar T> struct Array2 {
 struct Chunking {
   std::size_t chunk = 0; ///< elements per chunk; 0 stores the dataset contiguously
   int deflate = 0;       ///< gzip level 0..9 applied to chunked datasets (0: none)
+  bool shuffle = false;  ///< byte-shuffle each chunk before deflating it (floating point compresses better and faster)
 };
 
 /// Fails early with an IoError naming path and reason when path cannot be created by H5Writer:
