@@ -72,6 +72,29 @@ TEST(CliSweep, FileEqualsLibraryRun) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"s.h5"});
 }
 
+// Every --compress level holds the same numbers; no compression takes the most room.
+TEST(CliSweep, CompressLevelsHoldTheSameNumbers) {
+  ScratchDir dir;
+  std::vector<SweepFile> files;
+  std::vector<std::uintmax_t> sizes;
+  for (const char* level : {"0", "1", "9"}) {
+    const std::string out = dir.file(std::string("c") + level + ".h5");
+    const RunResult r = run_cli({"sweep", "--preset", "paper2007", "--omega", "0.6:3.4:40", "--transient", "20",
+                                 "--record", "10", "--compress", level, "--out", out, "--quiet"});
+    ASSERT_TRUE(r.ok()) << r;
+    files.push_back(read_sweep(out));
+    sizes.push_back(std::filesystem::file_size(out));
+  }
+  ASSERT_GT(files[0].impulse.size(), 0u);
+  for (size_t i = 1; i < files.size(); ++i) {
+    EXPECT_EQ(files[i].offsets, files[0].offsets);
+    EXPECT_EQ(files[i].time, files[0].time);
+    EXPECT_EQ(files[i].impulse, files[0].impulse);
+    EXPECT_EQ(files[i].duration, files[0].duration);
+    EXPECT_LT(sizes[i], sizes[0]) << "level " << (i == 1 ? 1 : 9);
+  }
+}
+
 // Modal data written by `modes --out` drives the sweep to the same result as the exact modes.
 TEST(CliSweep, ModalFileDrivesTheSameSweep) {
   ScratchDir dir;
@@ -144,6 +167,8 @@ TEST(CliSweep, BadInputExitsTwoAndWritesNothing) {
       {{"--omega", "1:2:3", "--steps-per-period", "2"}, "--steps-per-period"},
       {{"--omega", "1:2:3", "--modal", dir.file("missing.h5")}, "missing.h5"},
       {{"--omega", "1:2:3", "--set", "damping.xi1=1.5"}, "damping.xi1"},
+      {{"--omega", "1:2:3", "--compress", "10"}, "--compress = 10: must be in [0, 9]"},
+      {{"--omega", "1:2:3", "--compress", "-1"}, "--compress = -1: must be in [0, 9]"},
   };
   for (const auto& [extra, needle] : cases) {
     std::vector<std::string> args = {"sweep", "--out", out, "--quiet"};

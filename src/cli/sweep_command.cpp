@@ -32,6 +32,7 @@ struct SweepOptions {
   std::string continuation, chain;
   AutoOptions autos;
   std::string backend = "cpu";
+  int compress = 1; ///< gzip level of the impact arrays
 };
 
 /// Lane-level parameter that --chain varies, and its values.
@@ -113,6 +114,8 @@ Command add_sweep_command(CLI::App& app) {
   sub->add_option("--omega-list", opt->omega_list, "frequencies a,b,c in omega*");
   sub->add_option("--out", opt->out, "output HDF5 file (docs/sweep-schema.md)")->required();
   sub->add_flag("--quiet", opt->quiet, "no progress bar");
+  sub->add_option("--compress", opt->compress,
+                  "gzip level of the impact arrays, byte-shuffled: 0 (none, fastest) .. 9 (default 1)");
   sub->add_option("--backend", opt->backend, "cpu (default) or cuda: one lane per GPU thread (docs/gpu.md)");
   sub->add_flag("--analyze", opt->analyze, "classify every lane (period, Lyapunov, Floquet) and print the bands");
   sub->add_option("--pmax", opt->analysis.pmax, "longest period searched by --analyze (default 64)");
@@ -141,6 +144,8 @@ Command add_sweep_command(CLI::App& app) {
               throw UsageError("--period-tol must be in (0, 1)");
             if (opt->analyze) spec.kernel = analysis_kernel(spec.kernel, opt->analysis);
             opt->autos.precision.analysis = opt->analysis; // the label rule of --precision auto uses --pmax etc.
+            if (opt->compress < 0 || opt->compress > 9)
+              throw UsageError("--compress = " + std::to_string(opt->compress) + ": must be in [0, 9]");
             check_writable(opt->out);
             if (opt->starts < 1 || opt->starts > 4096)
               throw UsageError("--starts = " + std::to_string(opt->starts) + ": must be in [1, 4096]");
@@ -192,6 +197,7 @@ Command add_sweep_command(CLI::App& app) {
             SweepMeta meta;
             meta.params_toml = to_toml(p);
             meta.modal_source = src.source;
+            meta.compress = opt->compress;
             if (spec.backend == Backend::Cuda) meta.device = cuda_device_name();
             meta.layout = {C, K, n, chain.key, chain.values, chain_index, start_index, freq_index, opt->continuation};
             if (opt->params.auto_modes()) meta.modes_auto = &modes_auto;

@@ -57,7 +57,7 @@ void write_analysis(H5Writer& w, const std::vector<LaneAnalysis>& a, const std::
 void write_sweep_h5(const std::string& path, const ModalModel& model, const SweepSpec& spec, const SweepResult& result,
                     const SweepMeta& meta) {
   H5Writer w(path);
-  const Chunking big{.chunk = 1 << 16, .deflate = 1, .shuffle = true}; // smaller and faster than deflate 4 alone
+  const Chunking big{.chunk = 1 << 16, .deflate = meta.compress, .shuffle = true};
   const auto& imp = result.lanes.impacts;
   std::vector<double> t(imp.size()), I(imp.size()), d(imp.size());
   for (size_t i = 0; i < imp.size(); ++i)

@@ -33,6 +33,7 @@ struct SweepMeta {
   AnalysisConfig analysis_config;
   const ModeSelection* modes_auto = nullptr;          ///< evidence of --modes auto
   const PrecisionSelection* precision_auto = nullptr; ///< per-lane precision of --precision auto
+  int compress = 1;                                   ///< gzip level 0..9 of the byte-shuffled impact arrays
 };
 
 /// Writes the sweep atomically; an incomplete result is committed with complete = 0.
