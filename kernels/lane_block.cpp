@@ -43,7 +43,8 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
   safety = cfg.safety;
   resolution = cfg.graze_resolution;
   root_tolerance = cfg.root_tolerance;
-  impacts.assign(with_impacts ? static_cast<size_t>(capacity) * W : 0, ImpactRecord{});
+  // Only the first count[l] records of a lane are ever read, so a reused block keeps its buffer without clearing it.
+  impacts.resize(with_impacts ? static_cast<size_t>(capacity) * W : 0);
   nt = cfg.tangents;
   for (auto* a : {&txa, &tva, &txb, &tvb}) a->assign(static_cast<size_t>(nt) * nm, T(0));
   tx_scratch.assign(static_cast<size_t>(nt) * n, T(0));
