@@ -1,6 +1,8 @@
 #include "kernels/lane_block.hpp"
 
 #include "kernels/batch_events.hpp"
+#include "kernels/exp_sincos_host.hpp"
+#include "kernels/kernel_api.hpp"
 #include "kernels/lane_state.hpp"
 
 #include "model/params.hpp"
@@ -11,6 +13,27 @@
 #include <type_traits>
 
 namespace vs::kernel {
+
+namespace {
+
+// exp and sincos of the lane tables' arguments: the widest batch version this CPU runs (the tables are the same
+// whichever target then runs the block); the long double reference keeps libm.
+template <class R> void table_exp_sincos(R* decay, R* angle, int n, R* e, R* s, R* c) {
+  if constexpr (std::is_same_v<R, long double>) {
+    exp_sincos_host(decay, angle, n, e, s, c);
+  } else {
+    static const ExpSincosFn<R> best = [] {
+      switch (best_target()) {
+      case Target::AVX512: return &exp_sincos_avx512<R>;
+      case Target::AVX2: return &exp_sincos_avx2<R>;
+      default: return &exp_sincos_sse2<R>;
+      }
+    }();
+    best(decay, angle, n, e, s, c);
+  }
+}
+
+} // namespace
 
 template <class T>
 void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const LaneStart* starts, int valid, int width,
@@ -72,6 +95,13 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
     for (int s = 0; s < 2; ++s) {
       xi[s][l] = static_cast<T>(xis[s]);
       R gsum_s = 0, gsum_c = 0, gsum_0 = ls.c;
+      alignas(64) R decay[kModeSlots], angle[kModeSlots], ex[kModeSlots], sn[kModeSlots], cs[kModeSlots];
+      for (int i = 0; i < n; ++i) { // the free damped oscillator over one step: exp(-zw h), sin and cos(wd h)
+        const R w = static_cast<R>(km.w[s][i]), z = xis[s];
+        decay[i] = -(z * w) * step;
+        angle[i] = w * std::sqrt(1 - z * z) * step;
+      }
+      table_exp_sincos(decay, angle, n, ex, sn, cs);
       for (int i = 0; i < n; ++i) {
         const size_t at = static_cast<size_t>(i) * W + l;
         const R w = static_cast<R>(km.w[s][i]), z = xis[s], psi = static_cast<R>(km.psi[s][i]);
@@ -87,8 +117,8 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
         gsum_s += psi * Pi;
         gsum_c += psi * Qi;
         gsum_0 += psi * ec;
-        // Free damped oscillator over one step, and its constants for any interval.
-        const R zw = z * w, wd = w * std::sqrt(1 - z * z), e = std::exp(-zw * step);
+        // The one-step propagator and the constants of the free oscillator for any interval.
+        const R zw = z * w, wd = w * std::sqrt(1 - z * z), e = ex[i];
         this->zw[s][at] = static_cast<T>(zw);
         this->wd[s][at] = static_cast<T>(wd);
         zw_wd[s][at] = static_cast<T>(zw / wd);
@@ -96,11 +126,11 @@ void LaneBlock<T>::init(const KernelModel<T>& km, const LaneSpec* lanes, const L
         w2_wd[s][at] = static_cast<T>(w * w / wd);
         two_zw[s][at] = static_cast<T>(2 * zw);
         w2[s][at] = static_cast<T>(w * w);
-        const R cs = std::cos(wd * step), sn = std::sin(wd * step);
-        phi[s][(0 * n + i) * W + l] = static_cast<T>(e * (cs + zw / wd * sn));
-        phi[s][(1 * n + i) * W + l] = static_cast<T>(e * sn / wd);
-        phi[s][(2 * n + i) * W + l] = static_cast<T>(-e * w * w / wd * sn);
-        phi[s][(3 * n + i) * W + l] = static_cast<T>(e * (cs - zw / wd * sn));
+        const R c = cs[i], sv = sn[i];
+        phi[s][(0 * n + i) * W + l] = static_cast<T>(e * (c + zw / wd * sv));
+        phi[s][(1 * n + i) * W + l] = static_cast<T>(e * sv / wd);
+        phi[s][(2 * n + i) * W + l] = static_cast<T>(-e * w * w / wd * sv);
+        phi[s][(3 * n + i) * W + l] = static_cast<T>(e * (c - zw / wd * sv));
       }
       gs[s][l] = static_cast<T>(gsum_s);
       gc[s][l] = static_cast<T>(gsum_c);
