@@ -16,8 +16,8 @@
 // kernel_impulse_rel_err; where no tested tol gets there, odeint's own accuracy floor stands in: the loosest tol
 // within twice the smallest impulse_rel_err of all tested tols (which favours odeint: it is then less accurate than
 // the kernel, and tighter tolerances would only cost it more). tools/perf-report applies this rule.
+#include "bench/odeint_sweep.hpp"
 #include "bench/paper_workload.hpp"
-#include "support/odeint_oracle.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -31,20 +31,6 @@
 
 namespace vs::bench {
 namespace {
-
-using Impacts = std::vector<std::vector<ImpactRecord>>;
-
-// Lanes and periods of every odeint benchmark (omega* spread as in BM_Sweep) and the modes of the model.
-constexpr int kLanes = 32, kPeriods = 40, kModes = 8;
-
-// Every lane through odeint at tol, lanes spread over the current OpenMP threads.
-Impacts odeint_sweep(const ModalModel& model, const std::vector<LaneSpec>& lanes, const KernelConfig& cfg, double tol) {
-  Impacts out(lanes.size());
-  const int n = static_cast<int>(lanes.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int l = 0; l < n; ++l) out[l] = test::odeint_impacts(model, lanes[l], cfg.transient, cfg.record, tol);
-  return out;
-}
 
 // Impulse differences of a run from a reference (see the file comment).
 struct ImpulseError {
@@ -140,7 +126,7 @@ void BM_Odeint(benchmark::State& state) {
 
 BENCHMARK(BM_Odeint)
     ->ArgNames({"tol", "threads", "modes", "lanes", "periods"})
-    ->ArgsProduct({{6, 8, 10, 11, 12, 13}, {1, 2}, {kModes}, {kLanes}, {kPeriods}})
+    ->ArgsProduct({{6, 8, 10, 11, 12, 13}, {1, 2}, {kOdeintModes}, {kOdeintLanes}, {kOdeintPeriods}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
