@@ -441,7 +441,7 @@ void enter_other_states(const ModalView<T>& km, const LaneView<T>& b, uint32_t s
 
 // switch_state (without tangents or hook) of the lanes of bit mask sw (st1: those in state 1) at their roots (state rx,
 // rv at offset z.t, phase z.sp, z.cp): contacts closed and opened, the switched state into the origin (ox, ov, z.os)
-// and the lane's tables (enter_state). The other lanes are idle: their buffers are overwritten.
+// and the lane's tables (enter_state). Every lane's ox, ov, ax, av, rx and rv are overwritten; ex and ev are kept.
 template <class T, class Arch>
 void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEventBuffers<T>& z, uint32_t sw,
                   uint32_t st1, int m, int k, const KernelConfig& cfg, const PhaseView<T>& ph) {
@@ -465,7 +465,9 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
     L::store(z.av + at, L::load(z.rv + at) + om * (P * cp - Q * sp));
   }
   const int dirs[2] = {std::popcount(sw & ~st1), std::popcount(sw & st1)}; // switching from state 0, from state 1
-  B r(T(0)), rv(T(0)), gd(T(0)); // T01 (from 0) or T10 = T01^T (from 1) into (ex, ev), and the map's sums
+  // T01 (from 0) or T10 = T01^T (from 1) into (rx, rv), free once read above (not into (ex, ev): they hold the step
+  // ends of lanes that completed in this round), and the map's sums.
+  B r(T(0)), rv(T(0)), gd(T(0));
   for (int p = 0; p < n; ++p) {
     B e(T(0)), ed(T(0));
     for (int q = 0; q < n; ++q) {
@@ -475,8 +477,8 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
       e += t * L::load(z.ax + static_cast<size_t>(q) * W);
       ed += t * L::load(z.av + static_cast<size_t>(q) * W);
     }
-    L::store(z.ex + static_cast<size_t>(p) * W, e);
-    L::store(z.ev + static_cast<size_t>(p) * W, ed);
+    L::store(z.rx + static_cast<size_t>(p) * W, e);
+    L::store(z.rv + static_cast<size_t>(p) * W, ed);
     const B psi_to = xsimd::select(f0m, B(km.psi(1, p)), B(km.psi(0, p)));
     r += psi_to * e;
     rv += psi_to * ed;
@@ -486,8 +488,8 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
   for (int i = 0; i < n; ++i) { // homogeneous coordinates in the state switched to, into the origin
     const size_t at = static_cast<size_t>(i) * W;
     const B psi_to = xsimd::select(f0m, B(km.psi(1, i)), B(km.psi(0, i)));
-    B en = L::load(z.ex + at) - r * inv * psi_to;
-    const B edn = L::load(z.ev + at) - (rv - gd) * inv * psi_to;
+    B en = L::load(z.rx + at) - r * inv * psi_to;
+    const B edn = L::load(z.rv + at) - (rv - gd) * inv * psi_to;
     en -= c * inv * psi_to;
     const B P = L::pick(f0m, b.P, at), Q = L::pick(f0m, b.Q, at);
     L::store(z.ox + at, en - (P * sp + Q * cp + L::pick(f0m, b.eta_c, at)));

@@ -37,9 +37,9 @@ std::vector<LaneSpec> event_lanes(const ModalModel& m) {
 
 // Whole runs with the batch handler (which must have run) and with the per-lane one on every SIMD target and
 // precision, compared bit for bit: `lanes` of `p` over transient + record periods, at most `per_period` impacts
-// recorded per period. Returns how many lanes of the last run ended with `status`.
+// recorded per period, `steps` steps per period. Returns how many lanes of the last run ended with `status`.
 int expect_batch_equals_per_lane(const Params& p, const std::vector<LaneSpec>& lanes, int transient, int record,
-                                 int per_period = 16, int32_t status = kLaneOk) {
+                                 int per_period = 16, int32_t status = kLaneOk, int steps = 32) {
   const ModalModel m = solve_modes(p).modal();
   int with_status = 0;
   for (Target t : available_targets()) {
@@ -50,6 +50,7 @@ int expect_batch_equals_per_lane(const Params& p, const std::vector<LaneSpec>& l
       cfg.transient = transient;
       cfg.record = record;
       cfg.max_impacts_per_period = per_period;
+      cfg.steps_per_period = steps;
       LaneResults batch, single;
       const int64_t calls0 = batch_handler_calls();
       run_lanes(m, lanes, cfg, prec, t, batch);
@@ -95,6 +96,19 @@ TEST(BatchEvents, EqualThePerLaneHandlerAtEdges) {
   SCOPED_TRACE("overflow");
   const ModalModel m = solve_modes(paper2007()).modal();
   EXPECT_GT(expect_batch_equals_per_lane(paper2007(), event_lanes(m), 40, 20, 1, kLaneImpactOverflow), 0);
+}
+
+// A second switch in one step of a block (rare: the interval after a contact's start holds its end and passes the
+// convexity test): N = 2, a stiff stop (k = 1e9 N/m: short contacts) and 64 steps per period, 512 lanes. The lanes
+// of the block that completed the step at the first switch keep their step ends (the switch once used their buffers
+// as scratch: an AVX-512 double lane near omega* 2.78 then ran on from a wrong state, one contact more).
+TEST(BatchEvents, EqualThePerLaneHandlerAtASecondSwitchInAStep) {
+  Params p = paper2007();
+  p.modes = 2;
+  p.contact.k = 1e9;
+  std::vector<LaneSpec> lanes;
+  for (int l = 0; l < 512; ++l) lanes.push_back(LaneSpec{.omega_star = 0.5 + 3.0 * l / 511});
+  expect_batch_equals_per_lane(p, lanes, 10, 10, 16, kLaneOk, 64);
 }
 
 // One SSE2 block (2 lanes in double, close in frequency, touching: they switch in the same steps) taken through the
