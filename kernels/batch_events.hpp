@@ -413,8 +413,23 @@ void hermite_lanes(LaneTasks<T, W>& tk, const typename LaneMath<T, Arch>::M& act
   xsimd::select(act, root, L::load(tk.t)).store_aligned(tk.t);
 }
 
-// enter_state (without the bound refresh) of every lane of bit mask sw into the other state (st1: the lanes in
-// state 1 before): the current tables selected from the two states' in SIMD rows instead of copied lane by lane.
+// The streaming loop's propagators (phi_cur) of the lanes of bit mask `lanes` from their current states' (b.state):
+// enter_state's copy of them, taken once per handler call instead of at every switch (no event code reads them).
+template <class T, class Arch> void select_propagators(const LaneView<T>& b, uint32_t lanes) {
+  using L = LaneMath<T, Arch>;
+  constexpr int W = L::W;
+  const uint32_t st1 = LaneMasks<T, Arch>::nonzero(b.state);
+  const auto to1 = L::from_bits(lanes & st1), to0 = L::from_bits(lanes & ~st1);
+  const T *p0 = b.phi[0], *p1 = b.phi[1];
+  T* cur = b.phi_cur;
+  const size_t rows = static_cast<size_t>(4 * b.n) * W;
+  for (size_t r = 0; r < rows; r += W)
+    L::store(cur + r, xsimd::select(to1, L::load(p1 + r), xsimd::select(to0, L::load(p0 + r), L::load(cur + r))));
+}
+
+// enter_state (without the bound refresh and the propagators: select_propagators) of every lane of bit mask sw into
+// the other state (st1: the lanes in state 1 before): the current tables selected from the two states' in SIMD rows
+// instead of copied lane by lane.
 template <class T, class Arch>
 void enter_other_states(const ModalView<T>& km, const LaneView<T>& b, uint32_t sw, uint32_t st1) {
   using L = LaneMath<T, Arch>;
@@ -427,8 +442,6 @@ void enter_other_states(const ModalView<T>& km, const LaneView<T>& b, uint32_t s
   auto pick = [&](const B& cur, const B& s0, const B& s1) {
     return xsimd::select(in1, s1, xsimd::select(in0, s0, cur));
   };
-  for (size_t r = 0; r < static_cast<size_t>(4 * n) * W; r += W)
-    L::store(b.phi_cur + r, pick(L::load(b.phi_cur + r), L::load(b.phi[0] + r), L::load(b.phi[1] + r)));
   for (int i = 0; i < n; ++i) {
     T* row = b.psi_cur + static_cast<size_t>(i) * W;
     L::store(row, pick(L::load(row), B(km.psi(0, i)), B(km.psi(1, i))));
@@ -644,6 +657,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     L::store(tk.events, xsimd::select(started, L::load(tk.events) + one, L::load(tk.events)));
     moved |= roots;
   }
+  if (moved != 0) select_propagators<T, Arch>(b, moved);
   if (written == 0) return;
   const M put = L::from_bits(written);
   T* xo = b.x_write(flip);
