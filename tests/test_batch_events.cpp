@@ -111,6 +111,23 @@ TEST(BatchEvents, EqualThePerLaneHandlerAtASecondSwitchInAStep) {
   expect_batch_equals_per_lane(p, lanes, 10, 10, 16, kLaneOk, 64);
 }
 
+// A grid of models and grids: N = 2 .. 8, k = 1e5 .. 1e10 N/m, 16 .. 64 steps per period, 97 lanes over [0.5, 3.5],
+// 20 + 10 periods from rest. Before the fix of the second switch (above), 54 of these 36 x 6 runs differed: 9 of the
+// 36 models on every target and precision, among them N = 4 at k = 1e9 on the default 32 steps.
+TEST(BatchEvents, EqualThePerLaneHandlerOverAGridOfModels) {
+  std::vector<LaneSpec> lanes;
+  for (int l = 0; l < 97; ++l) lanes.push_back(LaneSpec{.omega_star = 0.5 + 3.0 * l / 96});
+  for (int modes : {2, 4, 8})
+    for (double k : {1e5, 1e8, 1e9, 1e10})
+      for (int steps : {16, 32, 64}) {
+        SCOPED_TRACE(testing::Message() << "modes " << modes << " k " << k << " steps " << steps);
+        Params p = paper2007();
+        p.modes = modes;
+        p.contact.k = k;
+        expect_batch_equals_per_lane(p, lanes, 20, 10, 16, kLaneOk, steps);
+      }
+}
+
 // One SSE2 block (2 lanes in double, close in frequency, touching: they switch in the same steps) taken through the
 // steps of a period from the same state twice, by step_batch with the batch handler and with the per-lane one: every
 // array of the block equal after each step, and steps where both lanes switched (the batch handler ran) do occur.
