@@ -22,8 +22,8 @@ namespace vs::kernel {
 
 /// Scratch of the batch event handler for n modes and W lanes, carved from LaneView::event_scratch.
 template <class T> struct BatchEventBuffers {
-  T *ox, *ov;                     ///< [mode][lane] each lane's origin: the step start or its last switch
-  T *ex, *ev;                     ///< [mode][lane] each lane's step-end state
+  T *ox, *ov;                     ///< [mode][lane] each lane's origin after a switch (before: the read buffer)
+  T *ex, *ev;                     ///< [mode][lane] each lane's step end after a switch (before: the write buffer)
   T *ax, *av;                     ///< [mode][lane] the state at the last evaluation
   T *rx, *rv;                     ///< [mode][lane] the state at each lane's root
   T *decay, *angle, *e, *sn, *cs; ///< [mode + 1][lane] exp and sincos arguments and results (slot n: the phase)
@@ -125,13 +125,13 @@ template <class T> void lane_exp_sincos(const LaneView<T>& b, T* decay, T* angle
 }
 
 // EventLane::evaluate of the lanes of bit mask `active` (in1: the lanes in state 1): the state at offset z.t propagated
-// exactly from the origin (ox, ov at z.os) into (ax, av), f and its derivatives there into z.f, z.d, z.dd (phase at the
-// step start: sk, ck). Below AVX-512 the exp and sincos arguments of fewer than W active lanes are packed lane by
-// lane, so that the batches carry no idle lanes; AVX-512 takes all W (packing them with compress and expand measured no
-// faster in double and 2 % slower in float). Idle lanes compute with stale (finite) values; their results go unused.
+// exactly from the origin (rows ox, ov at z.os) into (ax, av), f and its derivatives there into z.f, z.d, z.dd (phase
+// at the step start: sk, ck). Below AVX-512 the exp and sincos arguments of fewer than W active lanes are packed lane
+// by lane, so that the batches carry no idle lanes; AVX-512 takes all W (packing them with compress and expand measured
+// no faster in double and 2 % slower in float). Idle lanes compute with stale (finite) values; their results go unused.
 template <class T, class Arch>
-void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, uint32_t active, T sk, T ck,
-                    const typename LaneMath<T, Arch>::M& in1) {
+void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* ox, const T* ov, uint32_t active,
+                    T sk, T ck, const typename LaneMath<T, Arch>::M& in1) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   constexpr int W = L::W;
@@ -175,8 +175,8 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, uint32_
     const B e = L::load(z.e + at), c = L::load(z.cs + at), es = e * L::load(z.sn + at);
     const B ez = es * L::pick(in1, b.zw_wd, at);
     const B p11 = e * c + ez, p12 = es * L::pick(in1, b.inv_wd, at), p21 = -es * L::pick(in1, b.w2_wd, at);
-    const B p22 = e * c - ez, ox = L::load(z.ox + at), ov = L::load(z.ov + at);
-    const B x = p11 * ox + p12 * ov, v = p21 * ox + p22 * ov, psi = L::load(b.psi_cur + at);
+    const B p22 = e * c - ez, x0 = L::load(ox + at), v0 = L::load(ov + at);
+    const B x = p11 * x0 + p12 * v0, v = p21 * x0 + p22 * v0, psi = L::load(b.psi_cur + at);
     g += psi * x;
     gd += psi * v;
     gdd -= psi * (L::pick(in1, b.two_zw, at) * v + L::pick(in1, b.w2, at) * x);
@@ -561,14 +561,9 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   const BatchEventBuffers<T> z(b.event_scratch, n, W);
   const T sk = ph.sin(k), ck = ph.cos(k), sk1 = ph.sin(k + 1), ck1 = ph.cos(k + 1);
   const size_t nw = static_cast<size_t>(n) * W;
-  const T* xr = b.x_read(flip);
-  const T* vr = b.v_read(flip);
-  const T* xw = b.x_write(flip);
-  const T* vw = b.v_write(flip);
-  for (size_t i = 0; i < nw; i += W) {
-    L::store(z.ox + i, L::load(xr + i)), L::store(z.ov + i, L::load(vr + i));
-    L::store(z.ex + i, L::load(xw + i)), L::store(z.ev + i, L::load(vw + i));
-  }
+  // Each lane's origin and step end: the block's read and write buffers until the first switch, then z's rows.
+  const T *ox = b.x_read(flip), *ov = b.v_read(flip);
+  const T *ex = b.x_write(flip), *ev = b.v_write(flip);
   const B zero(T(0)), one(T(1)), h = L::load(b.h);
   L::store(z.os, zero), L::store(z.sp, B(sk)), L::store(z.cp, B(ck));
   uint32_t st1 = LaneMasks<T, Arch>::nonzero(b.state); // lanes in state 1
@@ -578,9 +573,9 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   // Samples of every lane at offsets s from the last at_origin_lanes or evaluate_lanes.
   auto sampled = [&](const B& s) { return S{s, L::load(z.f), L::load(z.d), L::load(z.dd)}; };
   LaneTasks<T, W> tk; // every row is stored before it is read
-  at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, B(sk), B(ck), in1);
+  at_origin_lanes<T, Arch>(b, z, ox, ov, B(sk), B(ck), in1);
   sampled(zero).store(tk.f0), sampled(zero).store(tk.lo);
-  at_origin_lanes<T, Arch>(b, z, z.ex, z.ev, B(sk1), B(ck1), in1);
+  at_origin_lanes<T, Arch>(b, z, ex, ev, B(sk1), B(ck1), in1);
   sampled(h).store(tk.f1), sampled(h).store(tk.hi);
   L::store(tk.len, zero), L::store(tk.t, zero), L::store(tk.it, zero), L::store(tk.events, zero);
   LaneState<T> o, end;
@@ -598,7 +593,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
       const uint32_t turns = m >= cfg.transient ? clears & L::bits(d0 > zero && d1 < zero) : 0; // grazing_turn
       for_each_lane(turns, [&](int l) {
         const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-        gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+        gather_lane(ox, ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
         b.approach[l] = std::min(b.approach[l], -turning_max(lv, o, tk.f0.at(l), tk.f1.at(l)));
       });
       const uint32_t done = clears & moved;
@@ -607,8 +602,8 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     }
     for_each_lane(splits, [&](int l) { // bisection needed: the per-lane code carries on
       const EventLane<T> lv{km, b, l, W, n, sk, ck, sk1, ck1};
-      gather_lane(z.ox, z.ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
-      gather_lane(z.ex, z.ev, b.h[l], sk1, ck1, l, n, W, end);
+      gather_lane(ox, ov, z.os[l], z.sp[l], z.cp[l], l, n, W, o);
+      gather_lane(ex, ev, b.h[l], sk1, ck1, l, n, W, end);
       resume_lane_step(lv, o, end, tk.f0.at(l), tk.f1.at(l), (moved >> l & 1) != 0, static_cast<int>(tk.events[l]), m,
                        k, flip, cfg);
     });
@@ -626,7 +621,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
                                 L::load(tk.t));
       L::store(tk.t, t);
       L::store(z.t, xsimd::select(act, t, L::load(z.os)));
-      evaluate_lanes<T, Arch>(b, z, L::bits(act), sk, ck, in1);
+      evaluate_lanes<T, Arch>(b, z, ox, ov, L::bits(act), sk, ck, in1);
       alignas(64) T steps[W];
       const HalleySlots<T, Arch> r = halley_slots<T, Arch>(tk, z, b, act, steps);
       const M found = act && !r.next;
@@ -642,17 +637,19 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     }
     L::store(z.t, xsimd::select(started, L::load(tk.t), L::load(z.os)));
     switch_lanes<T, Arch>(km, b, z, roots, st1, m, k, cfg, ph);
+    ox = z.ox, ov = z.ov;
     in1 = L::from_bits(st1 ^= roots);
-    at_origin_lanes<T, Arch>(b, z, z.ox, z.ov, L::load(z.sp), L::load(z.cp), in1); // f at the switch
+    at_origin_lanes<T, Arch>(b, z, ox, ov, L::load(z.sp), L::load(z.cp), in1); // f at the switch
     S at_switch = sampled(L::load(z.os));
     at_switch.f = zero; // g = 0 at a switch by construction; drop the rounding residual
     at_switch.store(tk.f0, started);
     L::store(z.t, xsimd::select(started, h, L::load(z.os)));
-    evaluate_lanes<T, Arch>(b, z, roots, sk, ck, in1); // the step end after the switch
+    evaluate_lanes<T, Arch>(b, z, ox, ov, roots, sk, ck, in1); // the step end after the switch
     for (size_t i = 0; i < nw; i += W) {
-      L::store(z.ex + i, xsimd::select(started, L::load(z.ax + i), L::load(z.ex + i)));
-      L::store(z.ev + i, xsimd::select(started, L::load(z.av + i), L::load(z.ev + i)));
+      L::store(z.ex + i, xsimd::select(started, L::load(z.ax + i), L::load(ex + i)));
+      L::store(z.ev + i, xsimd::select(started, L::load(z.av + i), L::load(ev + i)));
     }
+    ex = z.ex, ev = z.ev;
     sampled(h).store(tk.f1, started);
     L::store(tk.events, xsimd::select(started, L::load(tk.events) + one, L::load(tk.events)));
     moved |= roots;
