@@ -80,7 +80,8 @@ int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
                     ? 1
                     : batch_width(target, std::is_same_v<T, float> ? Precision::Float : Precision::Double);
   const int full = n / W, blocks = full + (n % W);
-  std::vector<std::vector<ImpactRecord>> per_lane(n);
+  std::vector<std::vector<ImpactRecord>> per_block(blocks); // each block's impacts, lane after lane
+  std::vector<int64_t> counts(n, 0);                        // each lane's number of impacts
   const int N = model.modes;
   kernel::size_results(out, n, N, cfg);
   const BlockFn<T> batch = block_function<T>(target), scalar = block_function<T>(Target::Scalar);
@@ -104,9 +105,14 @@ int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
       b.exp_sincos = tail ? nullptr : batch_math;
       (tail ? scalar : batch)(km, b, cfg, ph);
       g_batch_calls.fetch_add(b.batch_calls, std::memory_order_relaxed);
+      std::vector<ImpactRecord>& mine = per_block[blk];
+      size_t total = 0;
+      for (int l = 0; l < width; ++l) total += static_cast<size_t>(b.count[l]);
+      mine.reserve(total);
       for (int l = 0; l < width; ++l) {
         const auto* begin = b.impacts.data() + static_cast<size_t>(l) * b.capacity;
-        per_lane[first + l].assign(begin, begin + b.count[l]);
+        mine.insert(mine.end(), begin, begin + b.count[l]);
+        counts[first + l] = b.count[l];
         kernel::collect_lane(b, l, first + l, N, cfg, out);
       }
       ran[blk] = 1;
@@ -119,12 +125,12 @@ int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
   while (prefix < blocks && ran[prefix]) ++prefix;
   const int lanes_run = prefix == blocks ? n : first_lane(prefix);
   kernel::mark_not_run(out, lanes_run, N, cfg);
-  for (int l = lanes_run; l < n; ++l) per_lane[l].clear();
   out.offsets.assign(n + 1, 0);
-  for (int l = 0; l < n; ++l) out.offsets[l + 1] = out.offsets[l] + static_cast<int64_t>(per_lane[l].size());
+  for (int l = 0; l < n; ++l) out.offsets[l + 1] = out.offsets[l] + (l < lanes_run ? counts[l] : 0);
   out.impacts.clear();
   out.impacts.reserve(out.offsets[n]);
-  for (const auto& v : per_lane) out.impacts.insert(out.impacts.end(), v.begin(), v.end());
+  for (int blk = 0; blk < prefix; ++blk)
+    out.impacts.insert(out.impacts.end(), per_block[blk].begin(), per_block[blk].end());
   return lanes_run;
 }
 
