@@ -79,11 +79,11 @@ VS_HD void gather_lane(const T* x, const T* v, T s, T sp, T cp, int l, int n, in
   out.s = s, out.sp = sp, out.cp = cp;
 }
 
-// EventLane::finish of every lane: f, f', f'' from the modal sums and the phase (sp, cp) into z.f, z.d, z.dd.
+// EventLane::finish of every lane: f, f', f'' from the modal sums and the phase (sp, cp) into the rows f, d, dd.
 template <class T, class Arch>
-void finish_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, typename LaneMath<T, Arch>::B g,
-                  typename LaneMath<T, Arch>::B gd, typename LaneMath<T, Arch>::B gdd, typename LaneMath<T, Arch>::B sp,
-                  typename LaneMath<T, Arch>::B cp) {
+void finish_lanes(const LaneView<T>& b, typename LaneMath<T, Arch>::B g, typename LaneMath<T, Arch>::B gd,
+                  typename LaneMath<T, Arch>::B gdd, typename LaneMath<T, Arch>::B sp, typename LaneMath<T, Arch>::B cp,
+                  T* f, T* d, T* dd) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
   const B gs = L::load(b.gs_cur), gc = L::load(b.gc_cur), om = L::load(b.omega), forcing = gs * sp + gc * cp;
@@ -91,9 +91,9 @@ void finish_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, typename 
   g += forcing + L::load(b.g0_cur);
   gd += om * (gs * cp - gc * sp);
   gdd -= om * om * forcing;
-  L::store(z.f, sigma * g);
-  L::store(z.d, sigma * gd);
-  L::store(z.dd, sigma * gdd);
+  L::store(f, sigma * g);
+  L::store(d, sigma * gd);
+  L::store(dd, sigma * gdd);
 }
 
 // EventLane::at_origin of every lane for the state (x, v) at phase (sp, cp) (in1: the lanes in state 1): samples
@@ -113,7 +113,32 @@ void at_origin_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const 
     gd += psi * vi;
     gdd -= psi * (L::pick(in1, b.two_zw, at) * vi + L::pick(in1, b.w2, at) * xi);
   }
-  finish_lanes<T, Arch>(b, z, g, gd, gdd, sp, cp);
+  finish_lanes<T, Arch>(b, g, gd, gdd, sp, cp, z.f, z.d, z.dd);
+}
+
+// at_origin_lanes at both ends of the step in one pass over the modes: (x0, v0) at phase (sp0, cp0) into the rows of
+// r0, (x1, v1) at (sp1, cp1) into those of r1 (f, d, dd; the same operations per sample).
+template <class T, class Arch, int W>
+void at_step_ends_lanes(const LaneView<T>& b, const T* x0, const T* v0, const T* x1, const T* v1,
+                        typename LaneMath<T, Arch>::B sp0, typename LaneMath<T, Arch>::B cp0,
+                        typename LaneMath<T, Arch>::B sp1, typename LaneMath<T, Arch>::B cp1,
+                        const typename LaneMath<T, Arch>::M& in1, SampleRows<T, W>& r0, SampleRows<T, W>& r1) {
+  using L = LaneMath<T, Arch>;
+  using B = typename L::B;
+  B g0(T(0)), gd0(T(0)), gdd0(T(0)), g1(T(0)), gd1(T(0)), gdd1(T(0));
+  for (int i = 0; i < b.n; ++i) {
+    const size_t at = static_cast<size_t>(i) * W;
+    const B psi = L::load(b.psi_cur + at), tz = L::pick(in1, b.two_zw, at), w2 = L::pick(in1, b.w2, at);
+    const B xa = L::load(x0 + at), va = L::load(v0 + at), xb = L::load(x1 + at), vb = L::load(v1 + at);
+    g0 += psi * xa;
+    gd0 += psi * va;
+    gdd0 -= psi * (tz * va + w2 * xa);
+    g1 += psi * xb;
+    gd1 += psi * vb;
+    gdd1 -= psi * (tz * vb + w2 * xb);
+  }
+  finish_lanes<T, Arch>(b, g0, gd0, gdd0, sp0, cp0, r0.f, r0.d, r0.dd);
+  finish_lanes<T, Arch>(b, g1, gd1, gdd1, sp1, cp1, r1.f, r1.d, r1.dd);
 }
 
 // exp and sincos of n entries as EventLane::evaluate takes them: the target's, or the SSE2 reference.
@@ -187,7 +212,7 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T
   const B cp = B(ck) * cn - B(sk) * snn;
   L::store(z.esp, sp);
   L::store(z.ecp, cp);
-  finish_lanes<T, Arch>(b, z, g, gd, gdd, sp, cp);
+  finish_lanes<T, Arch>(b, g, gd, gdd, sp, cp, z.f, z.d, z.dd);
 }
 
 // contact_q of every lane's state (x, v) into z.q.
@@ -573,10 +598,9 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   // Samples of every lane at offsets s from the last at_origin_lanes or evaluate_lanes.
   auto sampled = [&](const B& s) { return S{s, L::load(z.f), L::load(z.d), L::load(z.dd)}; };
   LaneTasks<T, W> tk; // every row is stored before it is read
-  at_origin_lanes<T, Arch>(b, z, ox, ov, B(sk), B(ck), in1);
-  sampled(zero).store(tk.f0), sampled(zero).store(tk.lo);
-  at_origin_lanes<T, Arch>(b, z, ex, ev, B(sk1), B(ck1), in1);
-  sampled(h).store(tk.f1), sampled(h).store(tk.hi);
+  at_step_ends_lanes<T, Arch, W>(b, ox, ov, ex, ev, B(sk), B(ck), B(sk1), B(ck1), in1, tk.f0, tk.f1);
+  L::store(tk.f0.s, zero), L::store(tk.f1.s, h);
+  S::load(tk.f0).store(tk.lo), S::load(tk.f1).store(tk.hi);
   L::store(tk.len, zero), L::store(tk.t, zero), L::store(tk.it, zero), L::store(tk.events, zero);
   LaneState<T> o, end;
   while (search != 0) {
