@@ -96,28 +96,8 @@ void finish_lanes(const LaneView<T>& b, typename LaneMath<T, Arch>::B g, typenam
   L::store(dd, sigma * gdd);
 }
 
-// EventLane::at_origin of every lane for the state (x, v) at phase (sp, cp) (in1: the lanes in state 1): samples
-// into z.f, z.d, z.dd.
-template <class T, class Arch>
-void at_origin_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* x, const T* v,
-                     typename LaneMath<T, Arch>::B sp, typename LaneMath<T, Arch>::B cp,
-                     const typename LaneMath<T, Arch>::M& in1) {
-  using L = LaneMath<T, Arch>;
-  using B = typename L::B;
-  constexpr int W = L::W;
-  B g(T(0)), gd(T(0)), gdd(T(0));
-  for (int i = 0; i < b.n; ++i) {
-    const size_t at = static_cast<size_t>(i) * W;
-    const B psi = L::load(b.psi_cur + at), xi = L::load(x + at), vi = L::load(v + at);
-    g += psi * xi;
-    gd += psi * vi;
-    gdd -= psi * (L::pick(in1, b.two_zw, at) * vi + L::pick(in1, b.w2, at) * xi);
-  }
-  finish_lanes<T, Arch>(b, g, gd, gdd, sp, cp, z.f, z.d, z.dd);
-}
-
-// at_origin_lanes at both ends of the step in one pass over the modes: (x0, v0) at phase (sp0, cp0) into the rows of
-// r0, (x1, v1) at (sp1, cp1) into those of r1 (f, d, dd; the same operations per sample).
+// EventLane::at_origin of every lane at both ends of the step in one pass over the modes (in1: the lanes in state 1):
+// (x0, v0) at phase (sp0, cp0) into the rows of r0, (x1, v1) at (sp1, cp1) into those of r1 (f, d, dd).
 template <class T, class Arch, int W>
 void at_step_ends_lanes(const LaneView<T>& b, const T* x0, const T* v0, const T* x1, const T* v1,
                         typename LaneMath<T, Arch>::B sp0, typename LaneMath<T, Arch>::B cp0,
@@ -154,12 +134,13 @@ template <class T> void lane_exp_sincos(const LaneView<T>& b, T* decay, T* angle
 // at the step start: sk, ck). Below AVX-512 the exp and sincos arguments of fewer than W active lanes are packed lane
 // by lane, so that the batches carry no idle lanes; AVX-512 takes all W (packing them with compress and expand measured
 // no faster in double and 2 % slower in float). Idle lanes compute with stale (finite) values; their results go unused.
-template <class T, class Arch>
+// Origin: also EventLane::at_origin of the origin at its phase (z.sp, z.cp) into the rows of `at_origin`, in the
+// same pass over the modes.
+template <class T, class Arch, bool Origin = false, int W = LaneMath<T, Arch>::W>
 void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T* ox, const T* ov, uint32_t active,
-                    T sk, T ck, const typename LaneMath<T, Arch>::M& in1) {
+                    T sk, T ck, const typename LaneMath<T, Arch>::M& in1, SampleRows<T, W>* at_origin = nullptr) {
   using L = LaneMath<T, Arch>;
   using B = typename L::B;
-  constexpr int W = L::W;
   const int n = b.n, n1 = n + 1;
   const B t = L::load(z.t), dt = t - L::load(z.os);
   const size_t ph = static_cast<size_t>(n) * W;
@@ -194,7 +175,7 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T
         z.e[at] = z.pe[a * n1 + i], z.sn[at] = z.psn[a * n1 + i], z.cs[at] = z.pcs[a * n1 + i];
       }
   }
-  B g(T(0)), gd(T(0)), gdd(T(0));
+  B g(T(0)), gd(T(0)), gdd(T(0)), og(T(0)), ogd(T(0)), ogdd(T(0));
   for (int i = 0; i < n; ++i) {
     const size_t at = static_cast<size_t>(i) * W;
     const B e = L::load(z.e + at), c = L::load(z.cs + at), es = e * L::load(z.sn + at);
@@ -202,12 +183,20 @@ void evaluate_lanes(const LaneView<T>& b, const BatchEventBuffers<T>& z, const T
     const B p11 = e * c + ez, p12 = es * L::pick(in1, b.inv_wd, at), p21 = -es * L::pick(in1, b.w2_wd, at);
     const B p22 = e * c - ez, x0 = L::load(ox + at), v0 = L::load(ov + at);
     const B x = p11 * x0 + p12 * v0, v = p21 * x0 + p22 * v0, psi = L::load(b.psi_cur + at);
+    const B tz = L::pick(in1, b.two_zw, at), w2 = L::pick(in1, b.w2, at);
     g += psi * x;
     gd += psi * v;
-    gdd -= psi * (L::pick(in1, b.two_zw, at) * v + L::pick(in1, b.w2, at) * x);
+    gdd -= psi * (tz * v + w2 * x);
+    if constexpr (Origin) {
+      og += psi * x0;
+      ogd += psi * v0;
+      ogdd -= psi * (tz * v0 + w2 * x0);
+    }
     L::store(z.ax + at, x);
     L::store(z.av + at, v);
   }
+  if constexpr (Origin)
+    finish_lanes<T, Arch>(b, og, ogd, ogdd, L::load(z.sp), L::load(z.cp), at_origin->f, at_origin->d, at_origin->dd);
   const B cn = L::load(z.cs + ph), snn = L::load(z.sn + ph), sp = B(sk) * cn + B(ck) * snn;
   const B cp = B(ck) * cn - B(sk) * snn;
   L::store(z.esp, sp);
@@ -595,7 +584,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   M in1 = L::from_bits(st1);
   uint32_t search = admissible_lanes<T, Arch>(b, flagged); // lanes classifying their interval
   uint32_t moved = 0, written = 0; // lanes that switched; those of them completed (step end to the write buffer)
-  // Samples of every lane at offsets s from the last at_origin_lanes or evaluate_lanes.
+  // Samples of every lane at offsets s from the last evaluate_lanes.
   auto sampled = [&](const B& s) { return S{s, L::load(z.f), L::load(z.d), L::load(z.dd)}; };
   LaneTasks<T, W> tk; // every row is stored before it is read
   at_step_ends_lanes<T, Arch, W>(b, ox, ov, ex, ev, B(sk), B(ck), B(sk1), B(ck1), in1, tk.f0, tk.f1);
@@ -663,12 +652,11 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     switch_lanes<T, Arch>(km, b, z, roots, st1, m, k, cfg, ph);
     ox = z.ox, ov = z.ov;
     in1 = L::from_bits(st1 ^= roots);
-    at_origin_lanes<T, Arch>(b, z, ox, ov, L::load(z.sp), L::load(z.cp), in1); // f at the switch
-    S at_switch = sampled(L::load(z.os));
-    at_switch.f = zero; // g = 0 at a switch by construction; drop the rounding residual
-    at_switch.store(tk.f0, started);
     L::store(z.t, xsimd::select(started, h, L::load(z.os)));
-    evaluate_lanes<T, Arch>(b, z, ox, ov, roots, sk, ck, in1); // the step end after the switch
+    SampleRows<T, W> origin; // f at the switch, with the step end after it
+    evaluate_lanes<T, Arch, true>(b, z, ox, ov, roots, sk, ck, in1, &origin);
+    S at_switch{L::load(z.os), zero, L::load(origin.d), L::load(origin.dd)}; // g = 0 at a switch by construction
+    at_switch.store(tk.f0, started);
     for (size_t i = 0; i < nw; i += W) {
       L::store(z.ex + i, xsimd::select(started, L::load(z.ax + i), L::load(ex + i)));
       L::store(z.ev + i, xsimd::select(started, L::load(z.av + i), L::load(ev + i)));
