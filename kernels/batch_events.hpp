@@ -380,7 +380,8 @@ HalleySlots<T, Arch> halley_slots(LaneTasks<T, W>& tk, const BatchEventBuffers<T
   const B s = next - t;
   const auto done = !moving || xsimd::abs(s) <= tol || hi.s - lo.s <= tol || it == B(T(99));
   const auto go = act && !done; // t moves to the next iterate
-  const auto taylor = go && xsimd::abs(s) <= B(T(1e-5)) * B::load_aligned(tk.len) && next > lo.s && next < hi.s;
+  const auto taylor =
+      go && xsimd::abs(s) <= B(taylor_finish<T>()) * B::load_aligned(tk.len) && next > lo.s && next < hi.s;
   xsimd::select(go, next, t).store_aligned(tk.t);
   xsimd::select(act, it + B(T(1)), it).store_aligned(tk.it);
   xsimd::select(taylor, s, zero).store_aligned(step);

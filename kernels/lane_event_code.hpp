@@ -162,9 +162,18 @@ template <class T> VS_HD bool single_crossing(const Sample<T>& a, const Sample<T
   return rising || (a.dd - J * half > 0 && b.dd - J * half > 0);
 }
 
+// Halley correction (a fraction of the bracket) below which locate_root finishes by a Taylor step instead of another
+// exact evaluation: 1e-5 in double, where the error left, by cubic convergence ~1e-15 and by the third-order Taylor
+// step (w d)^4 / 24 ~ 1e-16 for modes up to w h = 25, is at rounding; the same two bounds scaled to the precision's
+// epsilon (the Taylor one, as its 4th root, is the smaller): 1e-3 in float, 1e-6 in long double.
+template <class T> VS_HD constexpr T taylor_finish() {
+  constexpr int digits = std::numeric_limits<T>::digits;
+  return digits <= 24 ? T(1e-3) : digits <= 53 ? T(1e-5) : T(1e-6);
+}
+
 // Newton step (a fraction of the bracket) below which hermite_root stops: its next iterate is then within ~1e-14 of
-// the quintic's root, far inside the 1e-5 of the bracket that lets the first exact Halley evaluation finish; the
-// Halley step, not this start, sets the root's accuracy.
+// the quintic's root, far inside the taylor_finish() of the bracket that lets the first exact Halley evaluation
+// finish; the Halley step, not this start, sets the root's accuracy.
 template <class T> VS_HD constexpr T hermite_stop() {
   return std::max(T(1e-7), 4 * std::numeric_limits<T>::epsilon());
 }
@@ -234,13 +243,13 @@ VS_HD Halley halley_step(Sample<T>& lo, Sample<T>& hi, T len, T tol, int it, con
   step = next - t;
   if (std::abs(step) <= tol || hi.s - lo.s <= tol || it == 99) return Halley::Done;
   t = next;
-  if (std::abs(step) <= T(1e-5) * len && next > lo.s && next < hi.s) return Halley::DoneTaylor;
+  if (std::abs(step) <= taylor_finish<T>() * len && next > lo.s && next < hi.s) return Halley::DoneTaylor;
   return Halley::Next;
 }
 
 // Safeguarded Halley iteration for the single root of an increasing f in [a, b] with f(a) <= 0 < f(b), started
 // from the root of the quintic Hermite interpolant. Returns a point within tol of the root and its state in `at`:
-// evaluated exactly or, once the Halley correction is below 1e-5 of the bracket (where its cubic convergence
+// evaluated exactly or, once the Halley correction is below taylor_finish() of the bracket (where its cubic convergence
 // leaves an error far below rounding), the last exact state carried over that correction by Taylor series.
 template <class T>
 VS_HD T locate_root(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> lo, Sample<T> hi, T tol,

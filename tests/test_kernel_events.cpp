@@ -1,6 +1,7 @@
 // Event handling of the ensemble kernel: the T-map switch over whole sweeps at several mode counts, contacts
 // much shorter than one kernel step (grazing), and event times that do not depend on the step grid.
 #include "kernels/kernel_api.hpp"
+#include "kernels/lane_event_code.hpp"
 #include "model/modes.hpp"
 #include "model/params.hpp"
 #include "support/odeint_oracle.hpp"
@@ -13,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -42,13 +44,13 @@ std::vector<LaneSpec> sweep_lanes(const ModalModel& m) {
 }
 
 LaneResults run(const ModalModel& m, const std::vector<LaneSpec>& lanes, int transient, int record,
-                Target target = Target::Scalar, int steps_per_period = 32) {
+                Target target = Target::Scalar, int steps_per_period = 32, Precision precision = Precision::Double) {
   KernelConfig cfg;
   cfg.transient = transient;
   cfg.record = record;
   cfg.steps_per_period = steps_per_period;
   LaneResults out;
-  run_lanes(m, lanes, cfg, Precision::Double, target, out);
+  run_lanes(m, lanes, cfg, precision, target, out);
   return out;
 }
 
@@ -352,6 +354,77 @@ TEST(KernelEventsPrecision, FirstContactAtAnalyticRoot) {
       EXPECT_NEAR(got.impacts[0].time_star, root, 1e-13 * period);
     }
   }
+}
+
+TEST(KernelEventsPrecision, FloatFirstContactAtAnalyticRoot) {
+  // The float kernel's first contact against the same analytic root, and its impulse and duration against the
+  // double kernel's, on every target and step grid, in a full block and a tail lane: float rounding of the event
+  // time (t* up to 4 periods, eps 6e-8) is a few 1e-7 of a period (measured 3.7e-7; impulse 2.0e-6), so 1e-6 of a
+  // period holds it with room, and the contact's impulse and duration within 1e-5 (relative, and of a period).
+  const ModalModel m = paper_model(8);
+  double worst_t = 0, worst_i = 0;
+  for (double omega : {0.6, 1.36, 2.04, 3.0}) {
+    const LaneSpec lane{.omega_star = omega, .c = 0.3 * free_gap_amplitude(m, omega, 9.81, 0.01)};
+    const FreeGap gap(m, lane);
+    const double period = 2 * kPi / omega, dt = period / 4096;
+    double t = 0;
+    while (gap(t + dt)[0] + lane.c > 0 && t < 4 * period) t += dt;
+    ASSERT_LT(t, 4 * period) << "no contact in the first 4 periods";
+    const double root = bisect([&](double s) { return gap(s)[0] + lane.c; }, t, t + dt);
+    const std::vector<LaneSpec> lanes(13, lane); // a full block on every target, and a tail lane
+    for (int spp : {17, 32, 64}) {
+      const LaneResults ref = run(m, {lane}, 0, 4, Target::Scalar, spp);
+      ASSERT_GE(ref.offsets[1], 1);
+      const ImpactRecord& d = ref.impacts[0];
+      for (Target target : available_targets()) {
+        SCOPED_TRACE(testing::Message() << "omega* = " << omega << ", " << spp << " steps, " << target_name(target));
+        const LaneResults got = run(m, lanes, 0, 4, target, spp, Precision::Float);
+        for (size_t l = 0; l < lanes.size(); ++l) {
+          ASSERT_GE(got.offsets[l + 1] - got.offsets[l], 1);
+          const ImpactRecord& f = got.impacts[got.offsets[l]];
+          EXPECT_NEAR(f.time_star, root, 1e-6 * period);
+          EXPECT_NEAR(f.duration_star, d.duration_star, 1e-5 * period);
+          EXPECT_NEAR(f.impulse_star, d.impulse_star, 1e-5 * std::abs(d.impulse_star));
+          worst_t = std::max(worst_t, std::abs(f.time_star - root) / period);
+          worst_i = std::max(worst_i, std::abs(f.impulse_star - d.impulse_star) / std::abs(d.impulse_star));
+        }
+      }
+    }
+  }
+  std::printf("[float] first contact: time within %.2e of a period, impulse within %.2e\n", worst_t, worst_i);
+}
+
+TEST(KernelEventsPrecision, TaylorFinishIsAtRoundingInEveryPrecision) {
+  // locate_root ends by taylor_advance over a Halley correction of up to taylor_finish() of the bracket (at most a
+  // step h); its truncation is (w d)^4 / 24 of the mode's amplitude, which taylor_finish keeps at the precision's
+  // rounding for modes up to w h = 25. Reference: the damped oscillator's closed form in long double over the same d,
+  // for w h = 1 .. 25 and damping 0 .. 0.1, from unit displacement and from unit velocity (scaled by w); allowed:
+  // 8 epsilon of the precision in the amplitude.
+  auto check = [](auto zero) {
+    using T = decltype(zero);
+    using R = long double;
+    const R h = 0.2L;
+    const R d = static_cast<R>(kernel::detail::taylor_finish<T>()) * h;
+    R worst = 0;
+    for (R wh : {1.0L, 5.0L, 12.5L, 25.0L})
+      for (R z : {0.0L, 0.01L, 0.1L})
+        for (int start = 0; start < 2; ++start) {
+          const R w = wh / h, wd = w * std::sqrt(1 - z * z), x0 = start == 0 ? 1 : 0, v0 = start == 0 ? 0 : w;
+          const R e = std::exp(-z * w * d), c = std::cos(wd * d), s = std::sin(wd * d);
+          const R x = e * (x0 * (c + z * w / wd * s) + v0 * s / wd);
+          const R v = e * (v0 * (c - z * w / wd * s) - x0 * w * w / wd * s);
+          T xt = static_cast<T>(x0), vt = static_cast<T>(v0);
+          kernel::detail::taylor_advance(xt, vt, static_cast<T>(2 * z * w), static_cast<T>(w * w), static_cast<T>(d));
+          worst = std::max({worst, std::abs(static_cast<R>(xt) - x), std::abs(static_cast<R>(vt) - v) / w});
+        }
+    EXPECT_LT(worst, 8 * static_cast<R>(std::numeric_limits<T>::epsilon())) << sizeof(T) << "-byte precision";
+    std::printf("[taylor finish] %zu-byte: d = %.0e of h, error %.2e (%.2f epsilon)\n", sizeof(T),
+                static_cast<double>(kernel::detail::taylor_finish<T>()), static_cast<double>(worst),
+                static_cast<double>(worst / static_cast<R>(std::numeric_limits<T>::epsilon())));
+  };
+  check(0.0f);
+  check(0.0);
+  check(0.0L);
 }
 
 } // namespace
