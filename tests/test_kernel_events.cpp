@@ -332,6 +332,16 @@ TEST(KernelEventsPrecision, EventsIndependentOfStepGrid) {
   }
 }
 
+// The first root of c + g_free from rest (the lane's first contact) within 4 periods, by bisection on the closed
+// form; NaN if there is none.
+double first_contact_root(const FreeGap& gap, const LaneSpec& lane) {
+  const double period = 2 * kPi / lane.omega_star, dt = period / 4096;
+  double t = 0;
+  while (gap(t + dt)[0] + lane.c > 0 && t < 4 * period) t += dt;
+  if (t >= 4 * period) return std::numeric_limits<double>::quiet_NaN();
+  return bisect([&](double s) { return gap(s)[0] + lane.c; }, t, t + dt);
+}
+
 TEST(KernelEventsPrecision, FirstContactAtAnalyticRoot) {
   // Before its first contact a lane follows the linear S0 response from rest exactly, so the first contact
   // starts at the first root of c + g_free, found here by bisection on the closed form; the kernel must
@@ -341,11 +351,8 @@ TEST(KernelEventsPrecision, FirstContactAtAnalyticRoot) {
   for (double omega : {0.6, 1.36, 2.04, 3.0}) {
     const LaneSpec lane{.omega_star = omega, .c = 0.3 * free_gap_amplitude(m, omega, 9.81, 0.01)};
     const FreeGap gap(m, lane);
-    const double period = 2 * kPi / omega, dt = period / 4096;
-    double t = 0;
-    while (gap(t + dt)[0] + lane.c > 0 && t < 4 * period) t += dt;
-    ASSERT_LT(t, 4 * period) << "no contact in the first 4 periods";
-    const double root = bisect([&](double s) { return gap(s)[0] + lane.c; }, t, t + dt);
+    const double period = 2 * kPi / omega, root = first_contact_root(gap, lane);
+    ASSERT_TRUE(std::isfinite(root)) << "no contact in the first 4 periods";
     ASSERT_LT(gap(root)[1], -1e-2 * omega * lane.c) << "not a transversal crossing";
     for (int spp : {17, 32, 64}) {
       SCOPED_TRACE(testing::Message() << "omega* = " << omega << ", " << spp << " steps");
@@ -358,20 +365,16 @@ TEST(KernelEventsPrecision, FirstContactAtAnalyticRoot) {
 
 TEST(KernelEventsPrecision, FloatFirstContactAtAnalyticRoot) {
   // The float kernel's first contact against the same analytic root, and its impulse and duration against the
-  // double kernel's, on every target and step grid, in a full block and a tail lane: float rounding of the event
+  // double kernel's, on every target and step grid, in full blocks and a tail lane: float rounding of the event
   // time (t* up to 4 periods, eps 6e-8) is a few 1e-7 of a period (measured 3.7e-7; impulse 2.0e-6), so 1e-6 of a
   // period holds it with room, and the contact's impulse and duration within 1e-5 (relative, and of a period).
   const ModalModel m = paper_model(8);
   double worst_t = 0, worst_i = 0;
   for (double omega : {0.6, 1.36, 2.04, 3.0}) {
     const LaneSpec lane{.omega_star = omega, .c = 0.3 * free_gap_amplitude(m, omega, 9.81, 0.01)};
-    const FreeGap gap(m, lane);
-    const double period = 2 * kPi / omega, dt = period / 4096;
-    double t = 0;
-    while (gap(t + dt)[0] + lane.c > 0 && t < 4 * period) t += dt;
-    ASSERT_LT(t, 4 * period) << "no contact in the first 4 periods";
-    const double root = bisect([&](double s) { return gap(s)[0] + lane.c; }, t, t + dt);
-    const std::vector<LaneSpec> lanes(13, lane); // a full block on every target, and a tail lane
+    const double period = 2 * kPi / omega, root = first_contact_root(FreeGap(m, lane), lane);
+    ASSERT_TRUE(std::isfinite(root)) << "no contact in the first 4 periods";
+    const std::vector<LaneSpec> lanes(17, lane); // float blocks of 16, 8 or 4 lanes, and a tail lane
     for (int spp : {17, 32, 64}) {
       const LaneResults ref = run(m, {lane}, 0, 4, Target::Scalar, spp);
       ASSERT_GE(ref.offsets[1], 1);
