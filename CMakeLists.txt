@@ -11,7 +11,7 @@ add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(xsimd REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -26,7 +26,7 @@ get_target_property(XSIMD_INCLUDE_DIRS xsimd INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(vibrosweep_core PUBLIC src ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
                            ${XSIMD_INCLUDE_DIRS})
 target_link_libraries(vibrosweep_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
-                      ${HDF5_C_LIBRARIES})
+                      ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 # One translation unit per instruction set; kernels/run_lanes.cpp picks among them at run time. No FMA contraction in
 # them (g++ contracts by default): their per-lane arithmetic rounds as the scalar reference does.
 set_source_files_properties(kernels/arch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
@@ -54,6 +54,21 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME vsplot COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep> MPLBACKEND=Agg
            /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_vsplot.py)
   set_tests_properties(vsplot PROPERTIES TIMEOUT 300)
+  # Runs of any size through the real program: kill and resume, slices and merge, refusals (h5py, numpy).
+  add_test(NAME sweep_runs COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
+           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_sweep_runs.py)
+  set_tests_properties(sweep_runs PROPERTIES TIMEOUT 300)
+  # xarray opens the real program's files with named dimensions (tests/python/test_xarray.py): only where Debian's
+  # python3 has xarray and h5netcdf (tools/install-deps installs them).
+  execute_process(COMMAND /usr/bin/python3 -c "import xarray, h5netcdf" RESULT_VARIABLE VS_NO_XARRAY OUTPUT_QUIET
+                  ERROR_QUIET)
+  if(VS_NO_XARRAY EQUAL 0)
+    add_test(NAME xarray COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
+             /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_xarray.py -v)
+    set_tests_properties(xarray PROPERTIES TIMEOUT 300)
+  else()
+    message(STATUS "xarray test left out: /usr/bin/python3 cannot import xarray and h5netcdf")
+  endif()
 endif()
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)

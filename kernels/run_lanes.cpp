@@ -79,19 +79,20 @@ int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
   const int W = std::is_same_v<T, long double>
                     ? 1
                     : batch_width(target, std::is_same_v<T, float> ? Precision::Float : Precision::Double);
-  const int full = n / W, blocks = full + (n % W);
+  const int blocks = (n + W - 1) / W;
   std::vector<std::vector<ImpactRecord>> per_block(blocks); // each block's impacts, lane after lane
   std::vector<int64_t> counts(n, 0);                        // each lane's number of impacts
   const int N = model.modes;
   kernel::size_results(out, n, N, cfg);
-  const BlockFn<T> batch = block_function<T>(target), scalar = block_function<T>(Target::Scalar);
+  const BlockFn<T> batch = block_function<T>(target);
   const kernel::ExpSincosFn<T> batch_math = exp_sincos_function<T>(target);
   const std::atomic<bool>* stop = control ? control->stop : nullptr;
   const bool report = control && control->progress;
   std::vector<char> ran(blocks, 0);
   std::atomic<int64_t> done{0};
-  auto first_lane = [&](int blk) { return blk >= full ? full * W + (blk - full) : blk * W; };
-  // Full batches first, then the tail one lane at a time on the scalar path.
+  auto first_lane = [&](int blk) { return std::min(n, blk * W); };
+  // Full batches, the tail as one batch padded with copies of its last lane: a lane's arithmetic is then the same
+  // wherever it stands in the call, so results do not depend on how a run is cut into calls.
 #pragma omp parallel
   {
     kernel::LaneBlock<T> b;
@@ -99,11 +100,10 @@ int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
 #pragma omp for schedule(dynamic, 1)
     for (int blk = 0; blk < blocks; ++blk) {
       if (stop && stop->load(std::memory_order_relaxed)) continue;
-      const bool tail = blk >= full;
-      const int first = first_lane(blk), width = tail ? 1 : W;
-      b.init(km, lanes.data() + first, starts ? starts->data() + first : nullptr, width, width, cfg);
-      b.exp_sincos = tail ? nullptr : batch_math;
-      (tail ? scalar : batch)(km, b, cfg, ph);
+      const int first = first_lane(blk), width = std::min(W, n - first);
+      b.init(km, lanes.data() + first, starts ? starts->data() + first : nullptr, width, W, cfg);
+      b.exp_sincos = batch_math;
+      batch(km, b, cfg, ph);
       g_batch_calls.fetch_add(b.batch_calls, std::memory_order_relaxed);
       std::vector<ImpactRecord>& mine = per_block[blk];
       size_t total = 0;

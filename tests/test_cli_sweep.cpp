@@ -340,7 +340,10 @@ TEST(CliSweep, InterruptKeepsFinishedLanes) {
       ASSERT_EQ(f.status[l], kLaneNotRun) << l;
   }
   EXPECT_EQ(f.offsets[f.lanes_done], f.offsets.back()); // lanes not run hold no impacts
-  EXPECT_EQ(dir.entries(), std::vector<std::string>{"big.h5"});
+  for (const std::string& e : dir.entries()) { // the file, and the parts --resume continues from; nothing partial
+    EXPECT_TRUE(e == "big.h5" || e.starts_with("big.h5.parts")) << e;
+    EXPECT_EQ(e.find(".partial"), std::string::npos) << e;
+  }
 }
 
 // trace records the same impacts as a sweep of its frequency (the closed form does not depend on the grid),

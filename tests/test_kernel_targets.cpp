@@ -236,10 +236,11 @@ TEST(KernelTargetsScheduling, ThreadCountIndependent) {
 }
 
 TEST(KernelTargetsScheduling, TailLaneMatchesBatchMember) {
-  // n = W + 1: lane W runs alone on the scalar tail after a full batch. It must equal the same spec run as
-  // lane 0 of a full batch (within the double tolerances above; float: same count, 1e-5 of a period and 1e-4
-  // of the impulse, measured 4.4e-6 and 3.7e-5 on the unsettled omega* = 2.04 lanes) and be bit-identical to
-  // a Scalar run of that lane by itself (the tail is the scalar reference path).
+  // n = W + 1: lane W is the tail after a full batch, run as a batch padded with copies of it. It must be bit-identical
+  // to the same spec run as lane 0 of a full batch of other lanes (a lane's arithmetic does not depend on where it
+  // stands in a call, so results do not depend on how a run is cut into calls), and agree with a Scalar run of that
+  // lane by itself within the double tolerances above (float: same count, 1e-5 of a period and 1e-4 of the impulse,
+  // measured 4.4e-6 and 3.7e-5 on the unsettled omega* = 2.04 lanes).
   const ModalModel& m = paper_model();
   const std::vector<LaneSpec> others = sweep_lanes(m, 16, 0.6, 3.2);
   const double amp = free_gap_amplitude(m, 2.04, 9.81, 0.01);
@@ -260,17 +261,17 @@ TEST(KernelTargetsScheduling, TailLaneMatchesBatchMember) {
         ASSERT_EQ(tail.status[W], kLaneOk);
         EXPECT_EQ(member.status[0], kLaneOk);
         EXPECT_EQ(tail.switches[W], member.switches[0]);
-        const double period = 2 * kPi / spec.omega_star;
-        const auto tail_impacts = lane_impacts(tail, W);
+        const auto tail_impacts = lane_impacts(tail, W), member_impacts = lane_impacts(member, 0);
         ASSERT_GE(tail_impacts.size(), 5u);
-        if (p == Precision::Double)
-          expect_same_contacts(tail_impacts, lane_impacts(member, 0), 1e-12 * period, 1e-12);
-        else
-          expect_same_contacts(tail_impacts, lane_impacts(member, 0), 1e-5 * period, 1e-4);
-        ASSERT_EQ(tail_impacts.size(), static_cast<size_t>(alone.offsets[1]));
-        EXPECT_EQ(tail.switches[W], alone.switches[0]);
-        EXPECT_EQ(std::memcmp(tail_impacts.data(), alone.impacts.data(), tail_impacts.size() * sizeof(ImpactRecord)),
+        ASSERT_EQ(tail_impacts.size(), member_impacts.size());
+        EXPECT_EQ(std::memcmp(tail_impacts.data(), member_impacts.data(), tail_impacts.size() * sizeof(ImpactRecord)),
                   0);
+        const double period = 2 * kPi / spec.omega_star;
+        EXPECT_EQ(tail.switches[W], alone.switches[0]);
+        if (p == Precision::Double)
+          expect_same_contacts(tail_impacts, lane_impacts(alone, 0), 1e-12 * period, 1e-12);
+        else
+          expect_same_contacts(tail_impacts, lane_impacts(alone, 0), 1e-5 * period, 1e-4);
       }
 }
 

@@ -20,6 +20,9 @@ Command add_sweep_command(CLI::App& app);
 /// `vibrosweep map`: period, impacts and Lyapunov exponent over (omega*, one parameter), to HDF5.
 Command add_map_command(CLI::App& app);
 
+/// `vibrosweep merge`: slices of one sweep joined into one file, or a snapshot of a run in progress.
+Command add_merge_command(CLI::App& app);
+
 /// `vibrosweep trace`: one frequency's time history and exact event times, to HDF5.
 Command add_trace_command(CLI::App& app);
 

@@ -1,6 +1,7 @@
 // vibrosweep: repetitive-impact response of a beam-rigid body structure, swept over excitation frequency.
 #include "cli/commands.hpp"
 #include "cli/param_options.hpp"
+#include "cli/provenance.hpp"
 #include "io/h5file.hpp"
 #include "model/param_input.hpp"
 
@@ -8,11 +9,13 @@
 #include <vector>
 
 int main(int argc, char** argv) {
+  vs::cli::set_command_line(argc, argv);
   CLI::App app{"vibrosweep: impact response of a beam-rigid body structure against a compliant stop"};
   app.require_subcommand(1);
   app.set_version_flag("--version", VIBROSWEEP_VERSION);
   const std::vector<vs::cli::Command> commands = {vs::cli::add_modes_command(app), vs::cli::add_sweep_command(app),
-                                                  vs::cli::add_trace_command(app), vs::cli::add_map_command(app)};
+                                                  vs::cli::add_trace_command(app), vs::cli::add_map_command(app),
+                                                  vs::cli::add_merge_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,7 +5,12 @@
 #include "cli/run_options.hpp"
 #include "cli/terminal.hpp"
 #include "io/h5file.hpp"
+#include "io/auto_h5.hpp"
 #include "io/sweep_h5.hpp"
+#include "io/sweep_parts.hpp"
+#include "sweep/band_report.hpp"
+#include "sweep/sweep_job.hpp"
+#include "cli/provenance.hpp"
 #include "kernels/cuda_backend.hpp"
 #include "model/param_input.hpp"
 #include "model/params.hpp"
@@ -15,6 +20,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 namespace vs::cli {
 
@@ -33,6 +39,9 @@ struct SweepOptions {
   AutoOptions autos;
   std::string backend = "cpu";
   int compress = 1; ///< gzip level of the impact arrays
+  std::string lanes;       ///< --lanes FIRST:LAST
+  bool resume = false, full_bands = false;
+  int64_t part_lanes = 0; ///< --part-lanes
 };
 
 /// Lane-level parameter that --chain varies, and its values.
@@ -72,19 +81,6 @@ Params chain_params(Params p, const Chain& c, double v) {
   return p;
 }
 
-void print_bands(const std::vector<Band>& bands) {
-  std::printf("%12s %12s %7s  %s\n", "omega* from", "to", "lanes", "response");
-  int small = 0;
-  for (const Band& b : bands) {
-    if (b.lanes < 3 && bands.size() > 40) {
-      ++small;
-      continue;
-    }
-    std::printf("%12.6f %12.6f %7d  %s\n", b.omega_lo, b.omega_hi, b.lanes, b.label.c_str());
-  }
-  if (small) std::printf("(%d bands of fewer than 3 lanes not shown; all are in /bands)\n", small);
-}
-
 std::vector<double> frequencies(const SweepOptions& o) {
   if (o.omega.empty() == o.omega_list.empty())
     throw UsageError("give exactly one of --omega MIN:MAX:COUNT and --omega-list");
@@ -97,6 +93,131 @@ std::vector<double> frequencies(const SweepOptions& o) {
   if (w.empty()) throw UsageError("the frequency grid is empty");
   for (double x : w) check_omega(x, o.omega.empty() ? "--omega-list" : "--omega");
   return w;
+}
+
+/// --lanes FIRST:LAST as a column range of a grid of n frequencies.
+ColumnRange parse_slice(const std::string& text, int64_t n) {
+  if (text.empty()) return {0, n};
+  const auto colon = text.find(':');
+  long long a = -1, b = -1;
+  int used = 0;
+  if (colon == std::string::npos || std::sscanf(text.c_str(), "%lld:%lld%n", &a, &b, &used) != 2 ||
+      used != static_cast<int>(text.size()))
+    throw UsageError("--lanes = '" + text + "': expected FIRST:LAST (0-based frequencies, LAST excluded)");
+  if (!(a >= 0 && a < b && b <= n))
+    throw UsageError("--lanes = '" + text + "': must satisfy 0 <= FIRST < LAST <= " + std::to_string(n) +
+                     " (the grid's frequencies)");
+  return {a, b};
+}
+
+/// Validates the options and builds the job and what its file records; a return value is an early exit code.
+std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& info) {
+  Params p = o.params.load();
+  SweepSpec spec = o.run.spec(true);
+  job.auto_precision = o.run.precision == "auto";
+  o.autos.check(o.params.auto_modes(), job.auto_precision);
+  spec.omega_star = frequencies(o);
+  spec.backend = parse_backend(o.backend);
+  if (spec.backend == Backend::Cuda && o.analyze)
+    throw UsageError("--backend cuda: --analyze needs tangent vectors and stroboscopic states, which the "
+                     "GPU path does not compute; use --backend cpu");
+  if (spec.backend == Backend::Cuda && job.auto_precision)
+    throw UsageError("--backend cuda: --precision auto chooses per CPU SIMD block; give double or float");
+  if (o.analysis.pmax < 1 || o.analysis.pmax > 1024)
+    throw UsageError("--pmax = " + std::to_string(o.analysis.pmax) + ": must be in [1, 1024]");
+  if (!(o.analysis.period_tol > 0 && o.analysis.period_tol < 1)) throw UsageError("--period-tol must be in (0, 1)");
+  if (o.analyze) spec.kernel = analysis_kernel(spec.kernel, o.analysis);
+  o.autos.precision.analysis = o.analysis; // the label rule of --precision auto uses --pmax etc.
+  if (o.compress < 0 || o.compress > 9)
+    throw UsageError("--compress = " + std::to_string(o.compress) + ": must be in [0, 9]");
+  check_writable(o.out);
+  if (o.starts < 1 || o.starts > 4096)
+    throw UsageError("--starts = " + std::to_string(o.starts) + ": must be in [1, 4096]");
+  if (!(o.spread > 0 && o.spread <= 100)) throw UsageError("--spread must be in (0, 100]");
+  if (!o.continuation.empty() && o.continuation != "up" && o.continuation != "down")
+    throw UsageError("--continuation = " + o.continuation + ": must be up or down");
+  if (job.auto_precision && !o.continuation.empty())
+    throw UsageError("--precision auto: not with --continuation (each step starts from the previous one)");
+  const Chain chain = parse_chain(o.chain);
+  const std::vector<double> chain_values = chain.values.empty() ? std::vector<double>{0} : chain.values;
+  job.slice = parse_slice(o.lanes, static_cast<int64_t>(spec.omega_star.size()));
+  if (!o.continuation.empty() && !o.lanes.empty())
+    throw UsageError("--lanes: not with --continuation (each frequency starts from the previous one's end)");
+  ModalSource src;
+  ModeSelection modes_auto;
+  if (!o.params.auto_modes())
+    src = o.run.modal(p);
+  else if (!choose_modes(o.run, p, spec.omega_star, spec, o.autos.modes, o.quiet, src, modes_auto))
+    return 128 + stop_signal(); // interrupted in the pilot: nothing to keep
+  for (double v : chain_values) job.chain_params.push_back(chain.key.empty() ? p : chain_params(p, chain, v));
+  job.model = std::move(src.model);
+  job.grid = spec.omega_star;
+  spec.omega_star.clear();
+  job.spec = spec;
+  job.starts = o.starts;
+  job.seed = o.seed;
+  job.spread = o.spread;
+  job.analyze = o.analyze;
+  job.analysis = o.analysis;
+  job.continuation = o.continuation;
+  job.precision_cfg = o.autos.precision;
+  if (o.part_lanes < 0 || o.part_lanes > (int64_t{1} << 24))
+    throw UsageError("--part-lanes = " + std::to_string(o.part_lanes) + ": must be in [1, 16777216] (0: automatic)");
+  job.part_lanes = o.part_lanes;
+  info.params_toml = to_toml(p);
+  info.modal_source = src.source;
+  if (spec.backend == Backend::Cuda) info.device = cuda_device_name();
+  info.chain_key = chain.key;
+  info.chain_values = chain.values;
+  if (o.params.auto_modes()) info.modes_auto = modes_auto;
+  info.identity = job_identity(job, info);
+  return std::nullopt;
+}
+
+/// Runs the job into OUT.parts, merges the finished parts into OUT and prints the run's summary.
+int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::string& out, bool resume, int compress,
+                  bool quiet, bool full_bands) {
+  SweepPartsDir parts(out, job, info, resume);
+  install_stop_handlers();
+  ProgressBar bar(quiet, job.spec.kernel.transient + job.spec.kernel.record, "lane-periods");
+  const ProgressFn progress = [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); };
+  const JobOutcome run = run_job(job, parts, stop_requested(), progress);
+  bar.finish();
+  MergeOptions mo;
+  mo.columns = job.slice;
+  mo.allow_gaps = true;
+  mo.compress = compress;
+  mo.provenance = provenance(run.seconds, resume);
+  const MergeResult r = parts.merge_into(out, mo);
+  if (r.complete) parts.remove();
+  if (job.analyze) std::fputs(band_report(r.bands, r.lanes / job.rows(), out, full_bands).c_str(), stdout);
+  if (job.auto_precision && !quiet) print_precision_selection(read_precision_selection(H5Reader(out)));
+  if (job.analyze && job.spec.precision == Precision::Float && r.class_lanes[kLabelChaotic])
+    std::fprintf(stderr,
+                 "vibrosweep: warning: %lld lanes are chaotic; in float their trajectories leave the double "
+                 "ones after a few Lyapunov times, so impacts there are not reproducible: use "
+                 "--precision double for chaotic bands\n",
+                 static_cast<long long>(r.class_lanes[kLabelChaotic]));
+  if (job.analyze && job.starts > 1)
+    std::printf("%lld of %lld frequencies have coexisting attractors (/starts)\n",
+                static_cast<long long>(r.groups_multi), static_cast<long long>(r.groups));
+  if (!quiet)
+    std::fprintf(stderr, "%lld lanes, %lld impacts, %.2f s (%s, %s)%s\n", static_cast<long long>(r.lanes_done),
+                 static_cast<long long>(r.impacts), run.seconds,
+                 job.spec.backend == Backend::Cuda ? "cuda" : target_name(job.spec.target).c_str(),
+                 job.auto_precision                        ? "auto"
+                 : job.spec.precision == Precision::Double ? "double"
+                                                           : "float",
+                 r.failed ? ", some lanes failed: see /lane_status" : "");
+  if (!r.complete) {
+    std::fprintf(stderr,
+                 "vibrosweep: interrupted; %lld of %lld lanes kept in %s (complete = 0); the same command with "
+                 "--resume continues from %s\n",
+                 static_cast<long long>(r.lanes_done), static_cast<long long>(r.lanes), out.c_str(),
+                 parts.path().c_str());
+    return 128 + stop_signal();
+  }
+  return 0;
 }
 
 } // namespace
@@ -126,137 +247,19 @@ Command add_sweep_command(CLI::App& app) {
   sub->add_option("--continuation", opt->continuation, "up or down: each frequency starts from the previous one's end");
   sub->add_option("--chain", opt->chain,
                   "KEY=v1,v2,...: one set of lanes per value of damping.xi0|xi1, contact.c, excitation.accel|disp");
+  sub->add_option("--lanes", opt->lanes,
+                  "FIRST:LAST: compute only the frequencies [FIRST, LAST) of the grid, 0-based (merge joins slices)");
+  sub->add_flag("--resume", opt->resume, "continue the interrupted run that was writing --out (OUT.parts)");
+  sub->add_option("--part-lanes", opt->part_lanes,
+                  "lanes per part written to OUT.parts (default: what 64 MB of kernel buffers hold; results are the "
+                  "same for any value)");
+  sub->add_flag("--bands", opt->full_bands, "with --analyze: print every band, not the summary");
   return {sub, [opt]() {
-            Params p = opt->params.load();
-            SweepSpec spec = opt->run.spec(true);
-            const bool auto_precision = opt->run.precision == "auto";
-            opt->autos.check(opt->params.auto_modes(), auto_precision);
-            spec.omega_star = frequencies(*opt);
-            spec.backend = parse_backend(opt->backend);
-            if (spec.backend == Backend::Cuda && opt->analyze)
-              throw UsageError("--backend cuda: --analyze needs tangent vectors and stroboscopic states, which the "
-                               "GPU path does not compute; use --backend cpu");
-            if (spec.backend == Backend::Cuda && auto_precision)
-              throw UsageError("--backend cuda: --precision auto chooses per CPU SIMD block; give double or float");
-            if (opt->analysis.pmax < 1 || opt->analysis.pmax > 1024)
-              throw UsageError("--pmax = " + std::to_string(opt->analysis.pmax) + ": must be in [1, 1024]");
-            if (!(opt->analysis.period_tol > 0 && opt->analysis.period_tol < 1))
-              throw UsageError("--period-tol must be in (0, 1)");
-            if (opt->analyze) spec.kernel = analysis_kernel(spec.kernel, opt->analysis);
-            opt->autos.precision.analysis = opt->analysis; // the label rule of --precision auto uses --pmax etc.
-            if (opt->compress < 0 || opt->compress > 9)
-              throw UsageError("--compress = " + std::to_string(opt->compress) + ": must be in [0, 9]");
-            check_writable(opt->out);
-            if (opt->starts < 1 || opt->starts > 4096)
-              throw UsageError("--starts = " + std::to_string(opt->starts) + ": must be in [1, 4096]");
-            if (!(opt->spread > 0 && opt->spread <= 100)) throw UsageError("--spread must be in (0, 100]");
-            if (!opt->continuation.empty() && opt->continuation != "up" && opt->continuation != "down")
-              throw UsageError("--continuation = " + opt->continuation + ": must be up or down");
-            if (auto_precision && !opt->continuation.empty())
-              throw UsageError("--precision auto: not with --continuation (each step starts from the previous one)");
-            const Chain chain = parse_chain(opt->chain);
-            const std::vector<double> chain_values = chain.values.empty() ? std::vector<double>{0} : chain.values;
-            std::vector<Params> chain_sets;
-            for (double v : chain_values) chain_sets.push_back(chain.key.empty() ? p : chain_params(p, chain, v));
-            ModalSource src;
-            ModeSelection modes_auto;
-            if (!opt->params.auto_modes())
-              src = opt->run.modal(p);
-            else if (!choose_modes(opt->run, p, spec.omega_star, spec, opt->autos.modes, opt->quiet, src, modes_auto))
-              return 128 + stop_signal(); // interrupted in the pilot: nothing to keep
-            // Lane (c, k, i) = chain value c, start k, frequency i is lane (c * K + k) * n + i.
-            const std::vector<double> grid = spec.omega_star;
-            const int n = static_cast<int>(grid.size()), K = opt->starts, C = static_cast<int>(chain_sets.size());
-            std::vector<LaneSpec> lanes;
-            std::vector<LaneStart> starts;
-            std::vector<int32_t> chain_index, start_index, freq_index;
-            spec.omega_star.clear();
-            for (int c = 0; c < C; ++c)
-              for (int k = 0; k < K; ++k) {
-                const std::vector<LaneSpec> row = lanes_for(chain_sets[c], src.model.omega1, grid);
-                for (int i = 0; i < n; ++i) {
-                  lanes.push_back(row[i]);
-                  starts.push_back(random_start(src.model, row[i], opt->seed, i, k, opt->spread));
-                  spec.omega_star.push_back(grid[i]);
-                  chain_index.push_back(c), start_index.push_back(k), freq_index.push_back(i);
-                }
-              }
-            install_stop_handlers();
-            ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
-            const ProgressFn progress = [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); };
-            PrecisionSelection precision_auto;
-            const SweepResult r =
-                auto_precision
-                    ? run_sweep_auto_precision(src.model, lanes, spec, opt->autos.precision, stop_requested(), progress,
-                                               K > 1 ? &starts : nullptr, precision_auto)
-                : opt->continuation.empty()
-                    ? run_sweep(src.model, lanes, spec, stop_requested(), progress, K > 1 ? &starts : nullptr)
-                    : run_continuation(src.model, lanes, C * K, opt->continuation == "up", spec, stop_requested(),
-                                       progress, K > 1 ? &starts : nullptr);
-            bar.finish();
-            SweepMeta meta;
-            meta.params_toml = to_toml(p);
-            meta.modal_source = src.source;
-            meta.compress = opt->compress;
-            if (spec.backend == Backend::Cuda) meta.device = cuda_device_name();
-            meta.layout = {C, K, n, chain.key, chain.values, chain_index, start_index, freq_index, opt->continuation};
-            if (opt->params.auto_modes()) meta.modes_auto = &modes_auto;
-            if (auto_precision) meta.precision_auto = &precision_auto;
-            std::vector<LaneAnalysis> classes;
-            std::vector<Band> bands;
-            MultiStart multi;
-            if (opt->analyze && r.complete) {
-              classes = analyze_lanes(src.model, lanes, spec, r, opt->analysis);
-              bands = band_summary(grid, std::vector<LaneAnalysis>(classes.begin(), classes.begin() + n));
-              meta.analysis = &classes;
-              meta.bands = &bands;
-              meta.analysis_config = opt->analysis;
-              if (K > 1) {
-                std::vector<std::vector<int>> groups;
-                for (int c = 0; c < C; ++c)
-                  for (int i = 0; i < n; ++i) {
-                    groups.emplace_back();
-                    for (int k = 0; k < K; ++k) groups.back().push_back((c * K + k) * n + i);
-                  }
-                multi = group_attractors(src.model, r.lanes, classes, groups, spec.kernel.strobe, opt->analysis);
-                meta.multistart = &multi;
-              }
-            }
-            write_sweep_h5(opt->out, src.model, spec, r, meta);
-            if (meta.analysis) print_bands(bands);
-            if (auto_precision && !opt->quiet) print_precision_selection(precision_auto);
-            if (meta.analysis && spec.precision == Precision::Float) {
-              int chaotic = 0;
-              for (const LaneAnalysis& x : classes) chaotic += x.label_code == kLabelChaotic;
-              if (chaotic)
-                std::fprintf(stderr,
-                             "vibrosweep: warning: %d lanes are chaotic; in float their trajectories leave the double "
-                             "ones after a few Lyapunov times, so impacts there are not reproducible: use "
-                             "--precision double for chaotic bands\n",
-                             chaotic);
-            }
-            if (meta.multistart) {
-              int multi_count = 0;
-              for (int32_t a : multi.attractor_count) multi_count += a > 1;
-              std::printf("%d of %zu frequencies have coexisting attractors (/starts)\n", multi_count,
-                          multi.attractor_count.size());
-            }
-            int64_t failed = 0;
-            for (int32_t s : r.lanes.status) failed += s != kLaneOk && s != kLaneNotRun;
-            if (!opt->quiet)
-              std::fprintf(stderr, "%lld lanes, %lld impacts, %.2f s (%s, %s)%s\n",
-                           static_cast<long long>(r.lanes_done), static_cast<long long>(r.lanes.impacts.size()),
-                           r.seconds, spec.backend == Backend::Cuda ? "cuda" : target_name(spec.target).c_str(),
-                           auto_precision                        ? "auto"
-                           : spec.precision == Precision::Double ? "double"
-                                                                 : "float",
-                           failed ? ", some lanes failed: see /lane_status" : "");
-            if (!r.complete) {
-              std::fprintf(stderr, "vibrosweep: interrupted; %lld of %zu lanes kept in %s (complete = 0)\n",
-                           static_cast<long long>(r.lanes_done), lanes.size(), opt->out.c_str());
-              return 128 + stop_signal();
-            }
-            return 0;
+            SweepJob job;
+            SweepRunInfo info;
+            const std::optional<int> code = prepare_job(*opt, job, info);
+            if (code) return *code;
+            return run_sweep_job(job, info, opt->out, opt->resume, opt->compress, opt->quiet, opt->full_bands);
           }};
 }
 

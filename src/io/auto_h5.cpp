@@ -43,4 +43,18 @@ void write_precision_selection(H5Writer& w, const PrecisionSelection& s) {
   w.set_int_attr(g, "blocks_forced", s.blocks_forced);
 }
 
+PrecisionSelection read_precision_selection(const H5Reader& f) {
+  const std::string g = "/precision_auto";
+  PrecisionSelection s;
+  s.lane_float = f.read_vector<int32_t>("/precision_used");
+  s.sample_lane = f.read_vector<int64_t>(g + "/sample_lane");
+  s.sample_error = f.read_vector<double>(g + "/sample_error");
+  s.block_float = f.read_vector<int32_t>(g + "/block_float");
+  s.accuracy = f.read_double_attr(g, "accuracy");
+  s.margin = f.read_double_attr(g, "margin");
+  s.block = static_cast<int>(f.read_int_attr(g, "block"));
+  s.blocks_forced = f.read_int_attr(g, "blocks_forced");
+  return s;
+}
+
 } // namespace vs

@@ -14,4 +14,7 @@ void write_mode_selection(H5Writer& w, const ModeSelection& s);
 /// sample).
 void write_precision_selection(H5Writer& w, const PrecisionSelection& s);
 
+/// Reads back what write_precision_selection wrote (per lane and per block; the samples' lanes and errors too).
+PrecisionSelection read_precision_selection(const H5Reader& f);
+
 } // namespace vs

@@ -2,6 +2,7 @@
 #include "io/h5file.hpp"
 
 #include <hdf5.h>
+#include <hdf5_hl.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -283,6 +284,100 @@ void H5Writer::write_matrix(const std::string& name, std::span<const std::int64_
   write_array(name, v, dims, {});
 }
 
+template <H5Scalar T>
+void H5Writer::create_vector(const std::string& name, std::size_t length, const Chunking& layout, T fill) {
+  const std::string obj = absolute(name);
+  if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
+  if (layout.deflate < 0 || layout.deflate > 9)
+    throw fail(path_, obj, "deflate level " + std::to_string(layout.deflate) + " is not in 0..9");
+  const hsize_t n = length;
+  Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!space.ok() || !dcpl.ok() || H5Pset_fill_value(dcpl, H5Type<T>::memory(), &fill) < 0 ||
+      H5Pset_fill_time(dcpl, H5D_FILL_TIME_IFSET) < 0)
+    throw fail_hdf5(path_, obj, "cannot describe the dataset");
+  if (layout.chunk > 0 && length > 0) {
+    const hsize_t chunk = std::min<hsize_t>(layout.chunk, n);
+    if (H5Pset_chunk(dcpl, 1, &chunk) < 0 || (layout.deflate > 0 && layout.shuffle && H5Pset_shuffle(dcpl) < 0) ||
+        (layout.deflate > 0 && H5Pset_deflate(dcpl, layout.deflate) < 0))
+      throw fail_hdf5(path_, obj, "cannot set chunking");
+  }
+  const Hid lcpl = intermediate_groups();
+  Hid dset(H5Dcreate2(file(), obj.c_str(), H5Type<T>::stored(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
+}
+
+namespace {
+
+// Selects elements [offset, offset + count) of a 1-D dataset's file space; the memory space of count values.
+std::pair<Hid, Hid> slab_spaces(const std::string& file, const std::string& obj, hid_t dset, std::size_t offset,
+                                std::size_t count) {
+  Hid fspace(H5Dget_space(dset), H5Sclose);
+  if (!fspace.ok() || H5Sget_simple_extent_ndims(fspace) != 1) throw fail(file, obj, "is not a 1-D dataset");
+  hsize_t length = 0;
+  H5Sget_simple_extent_dims(fspace, &length, nullptr);
+  if (offset > length || count > length - offset)
+    throw fail(file, obj,
+               "elements [" + std::to_string(offset) + ", " + std::to_string(offset + count) + ") outside its " +
+                   std::to_string(length));
+  const hsize_t start = offset, n = count;
+  if (H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &n, nullptr) < 0)
+    throw fail_hdf5(file, obj, "cannot select elements");
+  Hid mspace(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  return {std::move(fspace), std::move(mspace)};
+}
+
+} // namespace
+
+template <H5Scalar T>
+void H5Writer::write_slab(const std::string& name, std::size_t offset, std::span<const T> values) {
+  const std::string obj = absolute(name);
+  if (values.empty()) return;
+  Hid dset(H5Dopen2(file(), obj.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot open the dataset");
+  const auto [fspace, mspace] = slab_spaces(path_, obj, dset, offset, values.size());
+  if (H5Dwrite(dset, H5Type<T>::memory(), mspace, fspace, H5P_DEFAULT, values.data()) < 0)
+    throw fail_hdf5(path_, obj, "cannot write the dataset");
+}
+
+void H5Writer::create_strings(const std::string& name, std::size_t length) {
+  const std::string obj = absolute(name);
+  if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
+  const hsize_t n = length;
+  Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  const Hid lcpl = intermediate_groups();
+  Hid dset(H5Dcreate2(file(), obj.c_str(), type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
+}
+
+void H5Writer::write_string_slab(const std::string& name, std::size_t offset, const std::vector<std::string>& values) {
+  const std::string obj = absolute(name);
+  if (values.empty()) return;
+  std::vector<const char*> ptrs;
+  for (const std::string& s : values) {
+    if (s.find('\0') != std::string::npos) throw fail(path_, obj, "a string contains a NUL character");
+    ptrs.push_back(s.c_str());
+  }
+  Hid dset(H5Dopen2(file(), obj.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot open the dataset");
+  Hid type(H5Dget_type(dset), H5Tclose);
+  const auto [fspace, mspace] = slab_spaces(path_, obj, dset, offset, values.size());
+  if (H5Dwrite(dset, type, mspace, fspace, H5P_DEFAULT, ptrs.data()) < 0)
+    throw fail_hdf5(path_, obj, "cannot write the dataset");
+}
+
+#define VS_H5_SLAB_WRITERS(T)                                                                                          \
+  template void H5Writer::create_vector<T>(const std::string&, std::size_t, const Chunking&, T);                      \
+  template void H5Writer::write_slab<T>(const std::string&, std::size_t, std::span<const T>);
+VS_H5_SLAB_WRITERS(double)
+VS_H5_SLAB_WRITERS(float)
+VS_H5_SLAB_WRITERS(std::int32_t)
+VS_H5_SLAB_WRITERS(std::int64_t)
+#undef VS_H5_SLAB_WRITERS
+
 std::int64_t H5Writer::open_object(const std::string& object) {
   const std::string obj = absolute(object);
   if (exists(file(), obj)) {
@@ -327,6 +422,40 @@ void H5Writer::set_doubles_attr(const std::string& object, const std::string& na
   write_attr(path_, absolute(object), obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, space, values.data());
 }
 
+void H5Writer::copy_object(const H5Reader& from, const std::string& object) {
+  const std::string obj = absolute(object);
+  if (!exists(from.file_, obj)) throw fail(from.path(), obj, "missing object");
+  const Hid lcpl = intermediate_groups();
+  if (H5Ocopy(from.file_, obj.c_str(), file(), obj.c_str(), H5P_DEFAULT, lcpl) < 0)
+    throw fail_hdf5(path_, obj, "cannot copy from " + from.path());
+}
+
+void H5Writer::copy_attrs(const H5Reader& from, const std::string& object, const std::vector<std::string>& skip) {
+  const std::string obj = absolute(object);
+  if (!exists(from.file_, obj)) throw fail(from.path(), obj, "missing object");
+  Hid src(H5Oopen(from.file_, obj.c_str(), H5P_DEFAULT), H5Oclose);
+  Hid dst(open_object(obj), H5Oclose);
+  H5O_info_t info;
+  if (!src.ok() || H5Oget_info2(src, &info, H5O_INFO_NUM_ATTRS) < 0)
+    throw fail_hdf5(from.path(), obj, "cannot list the attributes");
+  for (hsize_t i = 0; i < info.num_attrs; ++i) {
+    Hid attr(H5Aopen_by_idx(src, ".", H5_INDEX_NAME, H5_ITER_INC, i, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!attr.ok()) throw fail_hdf5(from.path(), obj, "cannot open an attribute");
+    const ssize_t len = H5Aget_name(attr, 0, nullptr);
+    std::string name(static_cast<std::size_t>(std::max<ssize_t>(len, 0)), '\0');
+    H5Aget_name(attr, name.size() + 1, name.data());
+    if (std::find(skip.begin(), skip.end(), name) != skip.end()) continue;
+    Hid type(H5Aget_type(attr), H5Tclose);
+    Hid space(H5Aget_space(attr), H5Sclose);
+    Hid mtype(H5Tget_native_type(type, H5T_DIR_ASCEND), H5Tclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    std::vector<unsigned char> buf(static_cast<std::size_t>(std::max<hssize_t>(n, 1)) * H5Tget_size(mtype));
+    if (n > 0 && H5Aread(attr, mtype, buf.data()) < 0) throw fail_hdf5(from.path(), obj, "cannot read attribute " + name);
+    write_attr(path_, obj, dst, name, type, mtype, space, buf.data());
+    if (H5Tis_variable_str(type) > 0) H5Dvlen_reclaim(mtype, space, H5P_DEFAULT, buf.data());
+  }
+}
+
 void H5Writer::set_provenance(const std::string& schema) {
   set_string_attr("/", "schema", schema);
   set_string_attr("/", "program", "vibrosweep");
@@ -356,6 +485,102 @@ void H5Writer::commit() {
 
 void H5Writer::commit_incomplete() {
   finish(0);
+}
+
+namespace {
+
+// The dataset at obj (an absolute path), or an IoError naming it: missing, or not a dataset.
+Hid open_dataset(const std::string& path, hid_t file, const std::string& obj) {
+  if (!exists(file, obj)) throw fail(path, obj, "missing dataset");
+  Hid dset(H5Oopen(file, obj.c_str(), H5P_DEFAULT), H5Oclose);
+  if (!dset.ok()) throw fail_hdf5(path, obj, "cannot open");
+  if (H5Iget_type(dset) != H5I_DATASET) throw fail(path, obj, "is not a dataset");
+  return dset;
+}
+
+// The dimensions of an open dataset.
+std::vector<hsize_t> dims_of(const std::string& path, const std::string& obj, hid_t dset) {
+  Hid space(H5Dget_space(dset), H5Sclose);
+  const int rank = space.ok() ? H5Sget_simple_extent_ndims(space) : -1;
+  if (rank < 0) throw fail_hdf5(path, obj, "cannot query the dataset");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  return dims;
+}
+
+// The NAME that netCDF-4 (and h5netcdf) give the dataset of a dimension without a coordinate variable.
+std::string netcdf_dimension_name(std::size_t length) {
+  char digits[32];
+  std::snprintf(digits, sizeof digits, "%10zu", length);
+  return std::string("This is a netCDF dimension but not a netCDF variable.") + digits;
+}
+
+} // namespace
+
+bool H5Writer::has(const std::string& object) const {
+  return exists(file(), object);
+}
+
+std::vector<std::size_t> H5Writer::shape(const std::string& dataset) const {
+  const std::string obj = absolute(dataset);
+  const Hid dset = open_dataset(path_, file(), obj);
+  const std::vector<hsize_t> dims = dims_of(path_, obj, dset);
+  return std::vector<std::size_t>(dims.begin(), dims.end());
+}
+
+void H5Writer::make_dimension_scale(const std::string& dataset, const std::string& dim_name) {
+  const std::string obj = absolute(dataset);
+  if (dim_name.empty() || dim_name.find('\0') != std::string::npos)
+    throw fail(path_, obj, "invalid dimension name '" + dim_name + "'");
+  const Hid dset = open_dataset(path_, file(), obj);
+  const std::size_t rank = dims_of(path_, obj, dset).size();
+  if (rank != 1) throw fail(path_, obj, "has rank " + std::to_string(rank) + "; a dimension scale must be 1-D");
+  if (H5DSis_scale(dset) > 0) throw fail(path_, obj, "is already a dimension scale");
+  H5Eclear2(H5E_DEFAULT);
+  if (H5DSset_scale(dset, dim_name.c_str()) < 0)
+    throw fail_hdf5(path_, obj, "cannot make it the dimension scale '" + dim_name + "'");
+}
+
+void H5Writer::attach_dimension_scale(const std::string& dataset, const std::string& scale, unsigned axis) {
+  const std::string obj = absolute(dataset), sc = absolute(scale);
+  const std::string what = "dimension scale '" + sc + "'";
+  if (obj == sc) throw fail(path_, obj, "cannot be attached to itself as a dimension scale");
+  const Hid dset = open_dataset(path_, file(), obj);
+  const Hid sdset = open_dataset(path_, file(), sc);
+  if (H5DSis_scale(sdset) <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw fail(path_, obj, "cannot attach '" + sc + "': it is not a dimension scale");
+  }
+  const std::vector<hsize_t> dims = dims_of(path_, obj, dset), sdims = dims_of(path_, sc, sdset);
+  if (axis >= dims.size())
+    throw fail(path_, obj,
+               "has rank " + std::to_string(dims.size()) + ": no axis " + std::to_string(axis) + " for " + what);
+  if (sdims.size() != 1 || dims[axis] != sdims[0])
+    throw fail(path_, obj,
+               "axis " + std::to_string(axis) + " has " + std::to_string(dims[axis]) + " values, " + what + " has " +
+                   (sdims.size() == 1 ? std::to_string(sdims[0]) : "rank " + std::to_string(sdims.size())));
+  if (H5DSattach_scale(dset, sdset, axis) < 0)
+    throw fail_hdf5(path_, obj, "cannot attach " + what + " to axis " + std::to_string(axis));
+}
+
+void H5Writer::make_dimension(const std::string& name, std::size_t length) {
+  const std::string obj = absolute(name);
+  if (obj == "/") throw fail(path_, obj, "a dimension needs a name");
+  if (exists(file(), obj)) throw fail(path_, obj, "already exists; cannot create a dimension there");
+  const hsize_t n = length;
+  Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  if (!space.ok()) throw fail_hdf5(path_, obj, "cannot describe the dimension");
+  const Hid lcpl = intermediate_groups();
+  Hid dset(H5Dcreate2(file(), obj.c_str(), H5T_IEEE_F32BE, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dimension's dataset");
+  if (H5DSset_scale(dset, netcdf_dimension_name(length).c_str()) < 0)
+    throw fail_hdf5(path_, obj, "cannot mark it as a dimension");
+}
+
+void H5Writer::set_cf_attrs(const std::string& object, const std::string& units, const std::string& long_name) {
+  if (!exists(file(), object)) throw fail(path_, absolute(object), "missing object (setting units and long_name)");
+  set_string_attr(object, "units", units);
+  set_string_attr(object, "long_name", long_name);
 }
 
 // ---------------------------------------------------------------------------------------------- H5Reader
@@ -435,11 +660,41 @@ Array2<T> H5Reader::read_matrix(const std::string& name, std::size_t rows, std::
   return read_array<T>(name, 2, expected);
 }
 
+template <H5Scalar T>
+std::vector<T> H5Reader::read_slab(const std::string& name, std::size_t offset, std::size_t count) const {
+  const std::string obj = absolute(name);
+  if (!has(obj)) throw fail(path_, obj, "missing dataset");
+  Hid dset(H5Oopen(file_, obj.c_str(), H5P_DEFAULT), H5Oclose);
+  if (!dset.ok() || H5Iget_type(dset) != H5I_DATASET) throw fail(path_, obj, "is not a dataset");
+  Hid type(H5Dget_type(dset), H5Tclose);
+  if (!type.ok() || !converts_exactly<T>(type))
+    throw fail(path_, obj, "is stored as " + describe(type) + ", which does not convert exactly to " + H5Type<T>::name);
+  const auto [fspace, mspace] = slab_spaces(path_, obj, dset, offset, count);
+  std::vector<T> v(count);
+  if (count > 0 && H5Dread(dset, H5Type<T>::memory(), mspace, fspace, H5P_DEFAULT, v.data()) < 0)
+    throw fail_hdf5(path_, obj, "cannot read the dataset");
+  return v;
+}
+
+std::vector<std::size_t> H5Reader::shape(const std::string& name) const {
+  const std::string obj = absolute(name);
+  if (!has(obj)) throw fail(path_, obj, "missing dataset");
+  Hid dset(H5Oopen(file_, obj.c_str(), H5P_DEFAULT), H5Oclose);
+  if (!dset.ok() || H5Iget_type(dset) != H5I_DATASET) throw fail(path_, obj, "is not a dataset");
+  Hid space(H5Dget_space(dset), H5Sclose);
+  const int rank = space.ok() ? H5Sget_simple_extent_ndims(space) : -1;
+  if (rank < 0) throw fail_hdf5(path_, obj, "cannot query the dataset");
+  std::vector<hsize_t> dims(rank);
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  return std::vector<std::size_t>(dims.begin(), dims.end());
+}
+
 #define VS_H5_READERS(T)                                                                                               \
   template std::vector<T> H5Reader::read_vector<T>(const std::string&) const;                                          \
   template std::vector<T> H5Reader::read_vector<T>(const std::string&, std::size_t) const;                             \
   template Array2<T> H5Reader::read_matrix<T>(const std::string&) const;                                               \
-  template Array2<T> H5Reader::read_matrix<T>(const std::string&, std::size_t, std::size_t) const;
+  template Array2<T> H5Reader::read_matrix<T>(const std::string&, std::size_t, std::size_t) const;                \
+  template std::vector<T> H5Reader::read_slab<T>(const std::string&, std::size_t, std::size_t) const;
 VS_H5_READERS(double)
 VS_H5_READERS(float)
 VS_H5_READERS(std::int32_t)

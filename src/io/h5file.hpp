@@ -80,12 +80,43 @@ public:
   /// Sets a 1-D double attribute.
   void set_doubles_attr(const std::string& object, const std::string& name, std::span<const double> values);
 
+  /// Creates a 1-D dataset of `length` values of T, filled with `fill`, to be written in slabs by write_slab.
+  template <H5Scalar T>
+  void create_vector(const std::string& name, std::size_t length, const Chunking& layout = {}, T fill = T{});
+  /// Writes values into elements [offset, offset + size) of a 1-D dataset made by create_vector.
+  template <H5Scalar T> void write_slab(const std::string& name, std::size_t offset, std::span<const T> values);
+  /// Creates a 1-D dataset of `length` variable-length UTF-8 strings (empty until written by write_string_slab).
+  void create_strings(const std::string& name, std::size_t length);
+  /// Writes strings into elements [offset, offset + size) of a dataset made by create_strings.
+  void write_string_slab(const std::string& name, std::size_t offset, const std::vector<std::string>& values);
+
+  /// Copies an object (a group with everything below it, or a dataset) from an open file to the same path here.
+  void copy_object(const class H5Reader& from, const std::string& object);
+  /// Copies the attributes of an object of an open file onto the same object here, except those named in `skip`.
+  void copy_attrs(const class H5Reader& from, const std::string& object, const std::vector<std::string>& skip);
+
   /// Sets the root attributes schema, program = "vibrosweep" and program_version.
   void set_provenance(const std::string& schema);
   /// Sets the root attribute complete = 1, closes the file and renames it to the final path.
   void commit();
   /// As commit(), but marks the file complete = 0: the output of an interrupted run.
   void commit_incomplete();
+
+  /// Whether an object (group or dataset) exists at a "/a/b/c" path.
+  bool has(const std::string& object) const;
+  /// The dimensions of a dataset (one entry per axis).
+  std::vector<std::size_t> shape(const std::string& dataset) const;
+  /// Marks an existing 1-D dataset as the dimension scale dim_name (a netCDF coordinate variable; netCDF readers
+  /// such as xarray name the dimension after the dataset, so dim_name should be its last path component).
+  void make_dimension_scale(const std::string& dataset, const std::string& dim_name);
+  /// Attaches the dimension scale `scale` to axis `axis` of `dataset`; the axis must have the scale's length.
+  void attach_dimension_scale(const std::string& dataset, const std::string& scale, unsigned axis);
+  /// Creates a netCDF-4 dimension without a coordinate variable at path `name`, as netCDF-4 and h5netcdf store one:
+  /// an unwritten float32 dataset of `length` values marked as a scale named "This is a netCDF dimension but not a
+  /// netCDF variable." followed by the length in 10 columns.
+  void make_dimension(const std::string& name, std::size_t length);
+  /// Sets the CF attributes `units` ("1" for nondimensional quantities) and `long_name` of an object.
+  void set_cf_attrs(const std::string& object, const std::string& units, const std::string& long_name);
 
   /// The file being written until commit.
   const std::string& partial_path() const { return partial_; }
@@ -123,6 +154,10 @@ public:
   template <H5Scalar T> std::vector<T> read_vector(const std::string& name) const;
   /// Reads a 1-D dataset that must hold exactly `expected` values.
   template <H5Scalar T> std::vector<T> read_vector(const std::string& name, std::size_t expected) const;
+  /// Reads elements [offset, offset + count) of a 1-D dataset; its stored type must convert to T exactly.
+  template <H5Scalar T> std::vector<T> read_slab(const std::string& name, std::size_t offset, std::size_t count) const;
+  /// The dimensions of a dataset (one entry per axis).
+  std::vector<std::size_t> shape(const std::string& name) const;
   /// Reads a 2-D dataset.
   template <H5Scalar T> Array2<T> read_matrix(const std::string& name) const;
   /// Reads a 2-D dataset that must have the shape rows x cols.
@@ -138,6 +173,7 @@ public:
   std::vector<double> read_doubles_attr(const std::string& object, const std::string& name) const;
 
 private:
+  friend class H5Writer;
   template <H5Scalar T> Array2<T> read_array(const std::string& name, int rank, const std::size_t* expected) const;
   std::int64_t open_attr(const std::string& object, const std::string& name) const; ///< a new handle
 

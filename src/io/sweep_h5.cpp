@@ -1,36 +1,329 @@
 #include "io/sweep_h5.hpp"
 
 #include "io/auto_h5.hpp"
-#include "io/h5file.hpp"
+#include "model/param_input.hpp"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <memory>
 
 namespace vs {
 
 namespace {
 
-void write_analysis(H5Writer& w, const std::vector<LaneAnalysis>& a, const std::vector<Band>& bands,
-                    const AnalysisConfig& cfg) {
-  std::vector<int32_t> period, q, code, bif;
-  std::vector<double> lyap, lerr, fmax, farg, lben, graze;
-  std::vector<int32_t> grazing;
-  std::vector<std::string> label;
-  for (const LaneAnalysis& x : a) {
-    period.push_back(x.period), q.push_back(x.impacts_per_cycle), code.push_back(x.label_code);
-    bif.push_back(x.bifurcation), lyap.push_back(x.lyapunov), lerr.push_back(x.lyapunov_err);
-    fmax.push_back(x.floquet_max), farg.push_back(x.floquet_arg), label.push_back(x.label);
-    lben.push_back(x.lyapunov_benettin), graze.push_back(x.graze_approach), grazing.push_back(x.grazing);
+constexpr const char* kSweepSchema = "vibrosweep-sweep-1";
+constexpr const char* kPartSchema = "vibrosweep-sweep-part-1";
+constexpr const char* kJobSchema = "vibrosweep-sweep-job-1";
+
+// The element type of a per-lane dataset.
+enum class Kind { I32, I64, F64 };
+// What a dataset's rows are: lanes (rows = chain values x starts) or groups (rows = chain values) of each column.
+enum class Axis { Lane, Group };
+
+// A per-lane (or per-group) dataset of the sweep file: stored row-major, one row per lane row, one value per column.
+struct LaneField {
+  const char* name;
+  Kind kind;
+  Axis axis;
+  double fill; ///< value of lanes not run
+};
+
+constexpr LaneField kStatusFields[] = {{"/lane_status", Kind::I32, Axis::Lane, kLaneNotRun},
+                                       {"/switches", Kind::I64, Axis::Lane, 0}};
+constexpr LaneField kAnalysisFields[] = {
+    {"/period", Kind::I32, Axis::Lane, 0},         {"/impacts_per_cycle", Kind::I32, Axis::Lane, 0},
+    {"/label_code", Kind::I32, Axis::Lane, kLabelFailed}, {"/lyapunov_max", Kind::F64, Axis::Lane, 0},
+    {"/lyapunov_err", Kind::F64, Axis::Lane, 0},   {"/lyapunov_benettin", Kind::F64, Axis::Lane, 0},
+    {"/floquet_max", Kind::F64, Axis::Lane, 0},    {"/floquet_arg", Kind::F64, Axis::Lane, 0},
+    {"/bifurcation_flag", Kind::I32, Axis::Lane, 0}, {"/graze_approach", Kind::F64, Axis::Lane, 0},
+    {"/grazing_flag", Kind::I32, Axis::Lane, 0}};
+constexpr LaneField kStartsFields[] = {{"/starts/attractor", Kind::I32, Axis::Lane, 0},
+                                       {"/starts/basin_fraction", Kind::F64, Axis::Lane, 0},
+                                       {"/starts/attractor_count", Kind::I32, Axis::Group, 0}};
+constexpr LaneField kPrecisionField = {"/precision_used", Kind::I32, Axis::Lane, 0};
+constexpr const char* kImpactArrays[] = {"/impacts/time_star", "/impacts/impulse_star", "/impacts/duration_star"};
+
+// Values copied per read while merging (bounds the merge's memory).
+constexpr size_t kCopyPiece = size_t{1} << 20;
+
+uint64_t fnv1a(const void* data, size_t bytes, uint64_t h = 1469598103934665603ULL) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  return h;
+}
+
+std::string hex(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+
+const char* precision_name(const SweepJob& job) {
+  return job.auto_precision                         ? "auto"
+         : job.spec.precision == Precision::Double ? "double"
+         : job.spec.precision == Precision::Float  ? "float"
+                                                    : "long double";
+}
+
+template <class T> void write_field(H5Writer& w, const char* name, const std::vector<T>& v) {
+  w.write_vector(name, std::span<const T>(v));
+}
+
+} // namespace
+
+std::string job_identity(const SweepJob& job, const SweepRunInfo& info) {
+  std::string s = "identity = vibrosweep-sweep-identity-1\n";
+  auto line = [&](const std::string& k, const std::string& v) { s += k + " = " + v + "\n"; };
+  for (size_t c = 0; c < job.chain_params.size(); ++c) line("params[" + std::to_string(c) + "]", "\n" + to_toml(job.chain_params[c]));
+  line("grid.count", std::to_string(job.grid.size()));
+  line("grid.hash", std::to_string(fnv1a(job.grid.data(), job.grid.size() * sizeof(double))));
+  if (!job.grid.empty()) line("grid.first", hex(job.grid.front())), line("grid.last", hex(job.grid.back()));
+  line("starts", std::to_string(job.starts));
+  line("seed", std::to_string(job.seed));
+  line("spread", hex(job.spread));
+  const KernelConfig& k = job.spec.kernel;
+  line("kernel", std::to_string(k.transient) + " " + std::to_string(k.record) + " " +
+                     std::to_string(k.steps_per_period) + " " + std::to_string(k.max_impacts_per_period) + " " +
+                     hex(k.safety) + " " + hex(k.graze_resolution) + " " + hex(k.root_tolerance) + " " +
+                     std::to_string(k.tangents) + " " + std::to_string(k.strobe) + " " + std::to_string(k.group_steps) +
+                     " " + std::to_string(k.batch_events) + " " + std::to_string(k.drop_unexcited));
+  line("precision", precision_name(job));
+  line("target", target_name(job.spec.target == Target::Best ? best_target() : job.spec.target));
+  line("backend", job.spec.backend == Backend::Cuda ? "cuda" : "cpu");
+  const AnalysisConfig& a = job.analysis;
+  line("analyze", job.analyze ? std::to_string(a.pmax) + " " + hex(a.period_tol) + " " + hex(a.chaos_sigma) + " " +
+                                    hex(a.chaos_floor) + " " + hex(a.bifurcation_tol) + " " + hex(a.graze_tol)
+                              : "no");
+  line("continuation", job.continuation);
+  if (job.auto_precision) line("precision.auto", hex(job.precision_cfg.accuracy) + " " + hex(job.precision_cfg.margin));
+  const ModalModel& m = job.model;
+  uint64_t h = fnv1a(m.T01.data(), static_cast<size_t>(m.T01.size()) * sizeof(double));
+  for (const StateModal& st : m.state) h = fnv1a(st.omega.data(), st.omega.size() * sizeof(double), h);
+  line("model", std::to_string(m.modes) + " " + hex(m.omega1) + " " + hex(m.k) + " " + hex(m.k_b) + " " + hex(m.L) +
+                    " " + std::to_string(h));
+  line("modal_source", info.modal_source);
+  line("chain", info.chain_key);
+  for (double v : info.chain_values) s += hex(v) + " ";
+  return s + "\n";
+}
+
+void write_sweep_info(const std::string& path, const SweepJob& job, const SweepRunInfo& info) {
+  H5Writer w(path);
+  const ModalModel& m = job.model;
+  w.write_vector("/omega_star", std::span<const double>(job.grid));
+  w.set_double_attr("/", "omega1_rad_s", m.omega1);
+  w.set_double_attr("/", "k_b", m.k_b);
+  w.set_double_attr("/", "L", m.L);
+  w.set_double_attr("/", "contact_k", m.k);
+  w.set_int_attr("/", "modes", m.modes);
+  w.set_string_attr("/", "precision", precision_name(job));
+  w.set_string_attr("/", "target", target_name(job.spec.target));
+  w.set_string_attr("/", "backend", job.spec.backend == Backend::Cuda ? "cuda" : "cpu");
+  if (!info.device.empty()) w.set_string_attr("/", "device", info.device);
+  w.set_int_attr("/", "transient", job.spec.kernel.transient);
+  w.set_int_attr("/", "record", job.spec.kernel.record);
+  w.set_int_attr("/", "steps_per_period", job.spec.kernel.steps_per_period);
+  w.set_double_attr("/", "graze_resolution", job.spec.kernel.graze_resolution);
+  w.set_string_attr("/", "params_toml", info.params_toml);
+  w.set_string_attr("/", "modal_source", info.modal_source);
+  w.set_int_attr("/", "chains", static_cast<int64_t>(job.chain_params.size()));
+  w.set_int_attr("/", "starts", job.starts);
+  w.set_int_attr("/", "frequencies", job.columns());
+  w.set_string_attr("/", "continuation", job.continuation);
+  if (!info.chain_key.empty()) {
+    w.set_string_attr("/", "chain_key", info.chain_key);
+    w.write_vector("/lanes/chain_values", std::span<const double>(info.chain_values));
   }
-  w.write_vector("/period", std::span<const int32_t>(period));
-  w.write_vector("/impacts_per_cycle", std::span<const int32_t>(q));
-  w.write_vector("/label_code", std::span<const int32_t>(code));
-  w.write_strings("/label", label);
-  w.write_vector("/lyapunov_max", std::span<const double>(lyap));
-  w.write_vector("/lyapunov_err", std::span<const double>(lerr));
-  w.write_vector("/lyapunov_benettin", std::span<const double>(lben));
-  w.write_vector("/floquet_max", std::span<const double>(fmax));
-  w.write_vector("/floquet_arg", std::span<const double>(farg));
-  w.write_vector("/bifurcation_flag", std::span<const int32_t>(bif));
-  w.write_vector("/graze_approach", std::span<const double>(graze));
-  w.write_vector("/grazing_flag", std::span<const int32_t>(grazing));
+  if (job.analyze) {
+    w.set_int_attr("/", "analysis_pmax", job.analysis.pmax);
+    w.set_double_attr("/", "analysis_period_tol", job.analysis.period_tol);
+    w.set_double_attr("/", "analysis_chaos_sigma", job.analysis.chaos_sigma);
+    w.set_double_attr("/", "analysis_chaos_floor", job.analysis.chaos_floor);
+    w.set_double_attr("/", "analysis_graze_tol", job.analysis.graze_tol);
+  }
+  if (info.modes_auto) write_mode_selection(w, *info.modes_auto);
+  w.set_int_attr("/", "seed", static_cast<int64_t>(job.seed));
+  w.set_double_attr("/", "spread", job.spread);
+  w.set_string_attr("/", "identity", info.identity);
+  w.set_int_attr("/", "slice_first", job.slice.first); // slices of one run share the identity, and merge
+  w.set_int_attr("/", "slice_last", job.slice.last);
+  w.set_provenance(kJobSchema);
+  w.commit();
+}
+
+void write_sweep_part(const std::string& path, const SweepJob& job, const PartResult& part,
+                      const std::string& identity) {
+  H5Writer w(path);
+  const LaneResults& r = part.lanes;
+  const auto& imp = r.impacts;
+  std::vector<double> t(imp.size()), I(imp.size()), d(imp.size());
+  for (size_t i = 0; i < imp.size(); ++i)
+    t[i] = imp[i].time_star, I[i] = imp[i].impulse_star, d[i] = imp[i].duration_star;
+  const std::vector<double> omega(job.grid.begin() + part.columns.first, job.grid.begin() + part.columns.last);
+  write_field(w, "/omega_star", omega);
+  write_field(w, "/impacts/offsets", r.offsets);
+  write_field(w, kImpactArrays[0], t);
+  write_field(w, kImpactArrays[1], I);
+  write_field(w, kImpactArrays[2], d);
+  write_field(w, kStatusFields[0].name, r.status);
+  write_field(w, kStatusFields[1].name, r.switches);
+  if (job.analyze) {
+    std::vector<int32_t> period, q, code, bif, grazing;
+    std::vector<double> lyap, lerr, lben, fmax, farg, graze;
+    for (const LaneAnalysis& x : part.analysis) {
+      period.push_back(x.period), q.push_back(x.impacts_per_cycle), code.push_back(x.label_code);
+      lyap.push_back(x.lyapunov), lerr.push_back(x.lyapunov_err), lben.push_back(x.lyapunov_benettin);
+      fmax.push_back(x.floquet_max), farg.push_back(x.floquet_arg), bif.push_back(x.bifurcation);
+      graze.push_back(x.graze_approach), grazing.push_back(x.grazing);
+    }
+    const LaneField* f = kAnalysisFields;
+    write_field(w, f[0].name, period), write_field(w, f[1].name, q), write_field(w, f[2].name, code);
+    write_field(w, f[3].name, lyap), write_field(w, f[4].name, lerr), write_field(w, f[5].name, lben);
+    write_field(w, f[6].name, fmax), write_field(w, f[7].name, farg), write_field(w, f[8].name, bif);
+    write_field(w, f[9].name, graze), write_field(w, f[10].name, grazing);
+    if (job.starts > 1) {
+      write_field(w, kStartsFields[0].name, part.multistart.attractor);
+      write_field(w, kStartsFields[1].name, part.multistart.basin_fraction);
+      write_field(w, kStartsFields[2].name, part.multistart.attractor_count);
+    }
+  }
+  if (job.auto_precision) write_precision_selection(w, part.precision);
+  if (!part.carry.empty()) {
+    std::vector<int32_t> state;
+    std::vector<double> eta, eta_dot;
+    for (const LaneStart& s : part.carry) {
+      state.push_back(s.state);
+      eta.insert(eta.end(), s.eta.begin(), s.eta.end());
+      eta_dot.insert(eta_dot.end(), s.eta_dot.begin(), s.eta_dot.end());
+    }
+    write_field(w, "/carry/state", state), write_field(w, "/carry/eta", eta), write_field(w, "/carry/eta_dot", eta_dot);
+  }
+  w.set_int_attr("/", "columns_first", part.columns.first);
+  w.set_int_attr("/", "columns_last", part.columns.last);
+  w.set_int_attr("/", "rows", job.rows());
+  w.set_int_attr("/", "modes_propagated", r.modes_propagated);
+  w.set_string_attr("/", "identity", identity);
+  w.set_provenance(kPartSchema);
+  w.commit();
+}
+
+ColumnRange sweep_file_columns(const H5Reader& f) {
+  if (f.has_attr("/", "columns_first"))
+    return {f.read_int_attr("/", "columns_first"), f.read_int_attr("/", "columns_last")};
+  return {0, f.read_int_attr("/", "frequencies")};
+}
+
+std::vector<LaneStart> read_part_carry(const H5Reader& f, int64_t rows, int N) {
+  const auto state = f.read_vector<int32_t>("/carry/state", rows);
+  const auto eta = f.read_vector<double>("/carry/eta", rows * N), eta_dot = f.read_vector<double>("/carry/eta_dot", rows * N);
+  std::vector<LaneStart> out(rows);
+  for (int64_t r = 0; r < rows; ++r) {
+    out[r].state = state[r];
+    out[r].eta.assign(eta.begin() + r * N, eta.begin() + (r + 1) * N);
+    out[r].eta_dot.assign(eta_dot.begin() + r * N, eta_dot.begin() + (r + 1) * N);
+  }
+  return out;
+}
+
+namespace {
+
+// One input of a merge, opened, with its columns.
+struct Input {
+  std::unique_ptr<H5Reader> file;
+  ColumnRange columns;
+};
+
+// A run of output columns [first, last): from input `source`, or no input (-1: lanes not run).
+struct Segment {
+  ColumnRange columns;
+  int source = -1;
+};
+
+// Copies a per-lane (or per-group) field from the inputs into the output, row by row, gaps filled.
+template <H5Scalar T>
+void merge_field(H5Writer& w, const LaneField& f, const std::vector<Input>& in, const std::vector<Segment>& segs,
+                 int64_t rows, int64_t W, int64_t F) {
+  w.create_vector<T>(f.name, static_cast<size_t>(rows * W), {}, static_cast<T>(f.fill));
+  for (int64_t r = 0; r < rows; ++r)
+    for (const Segment& s : segs) {
+      if (s.source < 0) continue;
+      const int64_t wi = in[s.source].columns.width();
+      const auto v = in[s.source].file->read_slab<T>(f.name, r * wi, wi);
+      w.write_slab<T>(f.name, r * W + (s.columns.first - F), std::span<const T>(v));
+    }
+}
+
+void merge_any(H5Writer& w, const LaneField& f, const std::vector<Input>& in, const std::vector<Segment>& segs,
+               int64_t rows, int64_t W, int64_t F) {
+  switch (f.kind) {
+  case Kind::I32: return merge_field<int32_t>(w, f, in, segs, rows, W, F);
+  case Kind::I64: return merge_field<int64_t>(w, f, in, segs, rows, W, F);
+  case Kind::F64: return merge_field<double>(w, f, in, segs, rows, W, F);
+  }
+}
+
+// The CSR impact arrays in lane order: each input's row segment appended in column order.
+int64_t merge_impacts(H5Writer& w, const std::vector<Input>& in, const std::vector<Segment>& segs, int64_t rows,
+                      int64_t W, int compress) {
+  int64_t total = 0;
+  for (const Input& i : in) total += static_cast<int64_t>(i.file->shape(kImpactArrays[0]).at(0));
+  const Chunking big{.chunk = 1 << 16, .deflate = compress, .shuffle = true};
+  for (const char* name : kImpactArrays) w.create_vector<double>(name, static_cast<size_t>(total), big);
+  w.create_vector<int64_t>("/impacts/offsets", static_cast<size_t>(rows * W + 1));
+  int64_t at = 0, lane = 0;
+  const int64_t zero = 0;
+  w.write_slab<int64_t>("/impacts/offsets", 0, std::span<const int64_t>(&zero, 1));
+  for (int64_t r = 0; r < rows; ++r)
+    for (const Segment& s : segs) {
+      const int64_t width = s.columns.width();
+      std::vector<int64_t> out(width, at);
+      if (s.source >= 0) {
+        const H5Reader& f = *in[s.source].file;
+        const auto off = f.read_slab<int64_t>("/impacts/offsets", r * width, width + 1);
+        for (int64_t j = 0; j < width; ++j) out[j] = at + off[j + 1] - off[0];
+        for (int64_t from = off[0]; from < off[width]; from += kCopyPiece) {
+          const int64_t count = std::min<int64_t>(kCopyPiece, off[width] - from);
+          for (const char* name : kImpactArrays) {
+            const auto v = f.read_slab<double>(name, from, count);
+            w.write_slab<double>(name, at + (from - off[0]), std::span<const double>(v));
+          }
+        }
+        at += off[width] - off[0];
+      }
+      w.write_slab<int64_t>("/impacts/offsets", lane + 1, std::span<const int64_t>(out));
+      lane += width;
+    }
+  return total;
+}
+
+// Labels of every lane from its class, and the bands of row 0 (chain value 0, start 0) in column order.
+void merge_labels_and_bands(H5Writer& w, const std::vector<Input>& in, const std::vector<Segment>& segs, int64_t rows,
+                            int64_t W, const std::vector<double>& omega, int64_t F, MergeResult& res) {
+  w.create_strings("/label", static_cast<size_t>(rows * W));
+  std::vector<Band>& bands = res.bands;
+  for (int64_t r = 0; r < rows; ++r)
+    for (const Segment& s : segs) {
+      const int64_t width = s.columns.width();
+      std::vector<int32_t> code(width, kLabelFailed), period(width, 0), q(width, 0);
+      if (s.source >= 0) {
+        const H5Reader& f = *in[s.source].file;
+        code = f.read_slab<int32_t>("/label_code", r * width, width);
+        period = f.read_slab<int32_t>("/period", r * width, width);
+        q = f.read_slab<int32_t>("/impacts_per_cycle", r * width, width);
+      }
+      std::vector<std::string> labels;
+      for (int64_t j = 0; j < width; ++j) {
+        LaneAnalysis a;
+        a.label_code = code[j], a.period = period[j], a.impacts_per_cycle = q[j];
+        a.label = label_text(a.label_code, a.period, a.impacts_per_cycle);
+        if (r == 0) add_to_bands(bands, omega[s.columns.first - F + j], a);
+        if (a.label_code >= 0 && a.label_code < 8) ++res.class_lanes[a.label_code];
+        labels.push_back(std::move(a.label));
+      }
+      w.write_string_slab("/label", static_cast<size_t>(r * W + (s.columns.first - F)), labels);
+    }
   std::vector<double> lo, hi;
   std::vector<int32_t> bcode, bp, bq, bn;
   std::vector<std::string> blabel;
@@ -38,85 +331,132 @@ void write_analysis(H5Writer& w, const std::vector<LaneAnalysis>& a, const std::
     lo.push_back(b.omega_lo), hi.push_back(b.omega_hi), bcode.push_back(b.label_code), bp.push_back(b.period);
     bq.push_back(b.impacts), bn.push_back(b.lanes), blabel.push_back(b.label);
   }
-  w.write_vector("/bands/omega_lo", std::span<const double>(lo));
-  w.write_vector("/bands/omega_hi", std::span<const double>(hi));
-  w.write_vector("/bands/label_code", std::span<const int32_t>(bcode));
-  w.write_vector("/bands/period", std::span<const int32_t>(bp));
-  w.write_vector("/bands/impacts_per_cycle", std::span<const int32_t>(bq));
-  w.write_vector("/bands/lanes", std::span<const int32_t>(bn));
+  write_field(w, "/bands/omega_lo", lo), write_field(w, "/bands/omega_hi", hi);
+  write_field(w, "/bands/label_code", bcode), write_field(w, "/bands/period", bp);
+  write_field(w, "/bands/impacts_per_cycle", bq), write_field(w, "/bands/lanes", bn);
   w.write_strings("/bands/label", blabel);
-  w.set_int_attr("/", "analysis_pmax", cfg.pmax);
-  w.set_double_attr("/", "analysis_period_tol", cfg.period_tol);
-  w.set_double_attr("/", "analysis_chaos_sigma", cfg.chaos_sigma);
-  w.set_double_attr("/", "analysis_chaos_floor", cfg.chaos_floor);
-  w.set_double_attr("/", "analysis_graze_tol", cfg.graze_tol);
+}
+
+IoError merge_error(const std::string& what) {
+  return IoError("merge: " + what);
 }
 
 } // namespace
 
-void write_sweep_h5(const std::string& path, const ModalModel& model, const SweepSpec& spec, const SweepResult& result,
-                    const SweepMeta& meta) {
-  H5Writer w(path);
-  const Chunking big{.chunk = 1 << 16, .deflate = meta.compress, .shuffle = true};
-  const auto& imp = result.lanes.impacts;
-  std::vector<double> t(imp.size()), I(imp.size()), d(imp.size());
-  for (size_t i = 0; i < imp.size(); ++i)
-    t[i] = imp[i].time_star, I[i] = imp[i].impulse_star, d[i] = imp[i].duration_star;
-  w.write_vector("/omega_star", std::span<const double>(spec.omega_star));
-  w.write_vector("/impacts/offsets", std::span<const int64_t>(result.lanes.offsets));
-  w.write_vector("/impacts/time_star", std::span<const double>(t), big);
-  w.write_vector("/impacts/impulse_star", std::span<const double>(I), big);
-  w.write_vector("/impacts/duration_star", std::span<const double>(d), big);
-  w.write_vector("/lane_status", std::span<const int32_t>(result.lanes.status));
-  w.write_vector("/switches", std::span<const int64_t>(result.lanes.switches));
-  if (meta.analysis) write_analysis(w, *meta.analysis, *meta.bands, meta.analysis_config);
-  if (meta.modes_auto) write_mode_selection(w, *meta.modes_auto);
-  if (meta.precision_auto) write_precision_selection(w, *meta.precision_auto);
-  const LaneLayout& lay = meta.layout;
-  if (!lay.chain_index.empty()) {
-    w.write_vector("/lanes/chain_index", std::span<const int32_t>(lay.chain_index));
-    w.write_vector("/lanes/start_index", std::span<const int32_t>(lay.start_index));
-    w.write_vector("/lanes/frequency_index", std::span<const int32_t>(lay.frequency_index));
+MergeResult merge_sweep_files(const std::string& info_path, const std::vector<std::string>& inputs, const std::string& out,
+                          const MergeOptions& opt) {
+  const H5Reader info(info_path);
+  const std::string identity = info.read_string_attr("/", "identity");
+  std::vector<Input> in;
+  for (const std::string& p : inputs) {
+    Input i{std::make_unique<H5Reader>(p), {}};
+    const std::string schema = i.file->has_attr("/", "schema") ? i.file->read_string_attr("/", "schema") : "";
+    if (schema != kPartSchema && schema != kSweepSchema)
+      throw merge_error(p + ": not a vibrosweep sweep or part file (schema '" + schema + "')");
+    if (!i.file->has_attr("/", "identity") || i.file->read_string_attr("/", "identity") != identity)
+      throw merge_error(p + ": made by another run (its parameters, grid or options differ from " + info_path + ")");
+    if (i.file->has_attr("/", "complete") && i.file->read_int_attr("/", "complete") != 1)
+      throw merge_error(p + ": an incomplete run (complete = 0); resume it first");
+    i.columns = sweep_file_columns(*i.file);
+    in.push_back(std::move(i));
   }
-  w.set_int_attr("/", "chains", lay.chains);
-  w.set_int_attr("/", "starts", lay.starts);
-  w.set_int_attr("/", "frequencies", lay.frequencies);
-  w.set_string_attr("/", "continuation", lay.continuation);
-  if (!lay.chain_key.empty()) {
-    w.set_string_attr("/", "chain_key", lay.chain_key);
-    w.write_vector("/lanes/chain_values", std::span<const double>(lay.chain_values));
+  std::sort(in.begin(), in.end(), [](const Input& a, const Input& b) { return a.columns.first < b.columns.first; });
+  const int64_t F = opt.columns.first, W = opt.columns.width();
+  std::vector<Segment> segs;
+  int64_t at = F;
+  for (int s = 0; s < static_cast<int>(in.size()); ++s) {
+    const ColumnRange c = in[s].columns;
+    if (c.first < at || c.last > opt.columns.last)
+      throw merge_error(inputs.size() > 1 && c.first < at
+                            ? "columns [" + std::to_string(c.first) + ", " + std::to_string(c.last) +
+                                  ") overlap another input"
+                            : "columns [" + std::to_string(c.first) + ", " + std::to_string(c.last) +
+                                  ") lie outside the output's [" + std::to_string(F) + ", " +
+                                  std::to_string(opt.columns.last) + ")");
+    if (c.first > at) segs.push_back({{at, c.first}, -1});
+    if (c.width() > 0) segs.push_back({c, s});
+    at = c.last;
   }
-  if (meta.multistart) {
-    w.write_vector("/starts/attractor", std::span<const int32_t>(meta.multistart->attractor));
-    w.write_vector("/starts/basin_fraction", std::span<const double>(meta.multistart->basin_fraction));
-    w.write_vector("/starts/attractor_count", std::span<const int32_t>(meta.multistart->attractor_count));
+  if (at < opt.columns.last) segs.push_back({{at, opt.columns.last}, -1});
+  if (!opt.allow_gaps)
+    for (const Segment& s : segs)
+      if (s.source < 0)
+        throw merge_error("columns [" + std::to_string(s.columns.first) + ", " + std::to_string(s.columns.last) +
+                          ") are in no input");
+  const int64_t chains = info.read_int_attr("/", "chains"), K = info.read_int_attr("/", "starts");
+  const int64_t rows = chains * K;
+  const bool analyzed = info.has_attr("/", "analysis_pmax");
+  const bool auto_precision = info.read_string_attr("/", "precision") == "auto";
+  if (auto_precision && in.size() > 1) throw merge_error("files of a --precision auto run cannot be merged");
+  std::vector<double> omega(W, 0); // from the inputs; gaps from the job file's grid
+  const bool info_has_grid = info.shape("/omega_star").at(0) == static_cast<size_t>(info.read_int_attr("/", "frequencies"));
+  for (const Segment& s : segs) {
+    if (s.source < 0 && !info_has_grid) throw merge_error("no grid for the columns no input holds");
+    const std::vector<double> v =
+        s.source >= 0 ? in[s.source].file->read_slab<double>("/omega_star", 0, s.columns.width())
+                      : info.read_slab<double>("/omega_star", s.columns.first, s.columns.width());
+    std::copy(v.begin(), v.end(), omega.begin() + (s.columns.first - F));
   }
-  w.set_double_attr("/", "omega1_rad_s", model.omega1);
-  w.set_double_attr("/", "k_b", model.k_b);
-  w.set_double_attr("/", "L", model.L);
-  w.set_double_attr("/", "contact_k", model.k);
-  w.set_int_attr("/", "modes", model.modes);
-  w.set_int_attr("/", "modes_propagated", result.lanes.modes_propagated);
-  w.set_string_attr("/", "precision",
-                    meta.precision_auto                   ? "auto"
-                    : spec.precision == Precision::Double ? "double"
-                                                          : "float");
-  w.set_string_attr("/", "target", target_name(spec.target));
-  w.set_string_attr("/", "backend", spec.backend == Backend::Cuda ? "cuda" : "cpu");
-  if (!meta.device.empty()) w.set_string_attr("/", "device", meta.device);
-  w.set_int_attr("/", "transient", spec.kernel.transient);
-  w.set_int_attr("/", "record", spec.kernel.record);
-  w.set_int_attr("/", "steps_per_period", spec.kernel.steps_per_period);
-  w.set_double_attr("/", "graze_resolution", spec.kernel.graze_resolution);
-  w.set_int_attr("/", "lanes_done", result.lanes_done);
-  w.set_double_attr("/", "seconds", result.seconds);
-  w.set_string_attr("/", "params_toml", meta.params_toml);
-  w.set_string_attr("/", "modal_source", meta.modal_source);
-  w.set_provenance("vibrosweep-sweep-1");
-  if (result.complete)
+
+  MergeResult res;
+  res.lanes = rows * W;
+  H5Writer w(out);
+  w.copy_attrs(info, "/", {"schema", "complete", "columns_first", "columns_last", "lanes_done", "modes_propagated", "slice_first",
+                         "slice_last"});
+  if (info.has("/lanes/chain_values")) w.copy_object(info, "/lanes/chain_values");
+  if (info.has("/modes_auto")) w.copy_object(info, "/modes_auto");
+  w.create_vector<double>("/omega_star", static_cast<size_t>(rows * W)); // per lane: each row repeats the grid
+  for (int64_t r = 0; r < rows; ++r) w.write_slab<double>("/omega_star", r * W, std::span<const double>(omega));
+  res.impacts = merge_impacts(w, in, segs, rows, W, opt.compress);
+  for (const LaneField& f : kStatusFields) merge_any(w, f, in, segs, rows, W, F);
+  for (const Segment& s : segs)
+    if (s.source >= 0)
+      for (int32_t st : in[s.source].file->read_vector<int32_t>("/lane_status")) res.failed += st != kLaneOk && st != kLaneNotRun;
+  if (analyzed) {
+    for (const LaneField& f : kAnalysisFields) merge_any(w, f, in, segs, rows, W, F);
+    merge_labels_and_bands(w, in, segs, rows, W, omega, F, res);
+    if (K > 1) {
+      for (const LaneField& f : kStartsFields) merge_any(w, f, in, segs, f.axis == Axis::Lane ? rows : chains, W, F);
+      for (const Segment& s : segs)
+        if (s.source >= 0)
+          for (int32_t a : in[s.source].file->read_vector<int32_t>("/starts/attractor_count"))
+            res.groups_multi += a > 1;
+      res.groups = chains * W;
+    }
+  }
+  if (auto_precision) {
+    merge_any(w, kPrecisionField, in, segs, rows, W, F);
+    if (!in.empty()) w.copy_object(*in[0].file, "/precision_auto");
+  }
+  std::vector<int32_t> chain_index, start_index, frequency_index;
+  for (int64_t r = 0; r < rows; ++r)
+    for (int64_t i = F; i < F + W; ++i)
+      chain_index.push_back(static_cast<int32_t>(r / K)), start_index.push_back(static_cast<int32_t>(r % K)),
+          frequency_index.push_back(static_cast<int32_t>(i));
+  write_field(w, "/lanes/chain_index", chain_index);
+  write_field(w, "/lanes/start_index", start_index);
+  write_field(w, "/lanes/frequency_index", frequency_index);
+  int64_t done = 0, propagated = 0;
+  for (const Segment& s : segs)
+    if (s.source >= 0) {
+      done += s.columns.width() * rows;
+      propagated = std::max(propagated, in[s.source].file->read_int_attr("/", "modes_propagated"));
+    }
+  w.set_int_attr("/", "modes_propagated", propagated);
+  w.set_int_attr("/", "lanes_done", done);
+  if (F != 0 || opt.columns.last != info.read_int_attr("/", "frequencies")) {
+    w.set_int_attr("/", "columns_first", F);
+    w.set_int_attr("/", "columns_last", opt.columns.last);
+  }
+  for (const auto& [k, v] : opt.provenance) w.set_string_attr("/provenance", k, v);
+  w.set_provenance(kSweepSchema);
+  res.lanes_done = done;
+  res.complete = opt.complete && done == rows * W;
+  if (res.complete)
     w.commit();
   else
     w.commit_incomplete();
+  return res;
 }
 
 } // namespace vs

@@ -1,43 +1,68 @@
-// The sweep output file: impacts of every lane in CSR layout plus the run's metadata (docs/sweep-schema.md).
+// Sweep files (docs/sweep-schema.md): the run's description, the part files a run writes as it goes, and the merge
+// of parts or slices into one sweep file.
 #pragma once
 
-#include "model/modal_model.hpp"
-#include "sweep/analysis.hpp"
+#include "io/h5file.hpp"
 #include "sweep/mode_selection.hpp"
-#include "sweep/multistart.hpp"
-#include "sweep/precision_selection.hpp"
-#include "sweep/sweep.hpp"
+#include "sweep/sweep_job.hpp"
 
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace vs {
 
-/// How lanes are laid out: lane (c, k, i) = (chain value c, start k, frequency i) is lane (c * starts + k) * n + i.
-struct LaneLayout {
-  int chains = 1, starts = 1, frequencies = 0;
-  std::string chain_key;
+/// What a sweep file records about its run besides the lanes' results.
+struct SweepRunInfo {
+  std::string params_toml;  ///< the parameter set (chain value 0)
+  std::string modal_source; ///< "exact" or the modal file
+  std::string device;       ///< the GPU's name (--backend cuda)
+  std::string chain_key;    ///< --chain key ("" without --chain)
   std::vector<double> chain_values;
-  std::vector<int32_t> chain_index, start_index, frequency_index;
-  std::string continuation; ///< "", "up" or "down"
+  std::string identity;                      ///< job_identity: every input that decides the results
+  std::optional<ModeSelection> modes_auto;   ///< evidence of --modes auto
 };
 
-/// What the sweep file records about the run besides the lanes.
-struct SweepMeta {
-  LaneLayout layout;
-  const MultiStart* multistart = nullptr;
-  std::string params_toml;
-  std::string modal_source;                            ///< "exact" or the modal file it was read from
-  std::string device;                                  ///< the GPU's name (--backend cuda)
-  const std::vector<LaneAnalysis>* analysis = nullptr; ///< per-lane classification, if --analyze
-  const std::vector<Band>* bands = nullptr;
-  AnalysisConfig analysis_config;
-  const ModeSelection* modes_auto = nullptr;          ///< evidence of --modes auto
-  const PrecisionSelection* precision_auto = nullptr; ///< per-lane precision of --precision auto
-  int compress = 1;                                   ///< gzip level 0..9 of the byte-shuffled impact arrays
+/// Everything that decides a job's results as text ("key = value" lines, the grid as a hash); two runs with
+/// equal identities compute equal files.
+std::string job_identity(const SweepJob& job, const SweepRunInfo& info);
+
+/// Writes the run's description: the root attributes every sweep file of the run carries, /lanes/chain_values and
+/// /modes_auto. The parts directory keeps it as its job file; merge copies it into the sweep file.
+void write_sweep_info(const std::string& path, const SweepJob& job, const SweepRunInfo& info);
+
+/// Writes one finished part (its columns' lanes, uncompressed) atomically.
+void write_sweep_part(const std::string& path, const SweepJob& job, const PartResult& part,
+                      const std::string& identity);
+
+/// The columns a part or sweep file holds.
+ColumnRange sweep_file_columns(const H5Reader& f);
+
+/// Continuation: the rows' states after a part (rows x N values each).
+std::vector<LaneStart> read_part_carry(const H5Reader& f, int64_t rows, int N);
+
+/// How merge_sweep_files joins its inputs.
+struct MergeOptions {
+  ColumnRange columns;     ///< the columns of the output (inputs must lie inside)
+  bool allow_gaps = false; ///< columns no input holds are lanes not run (an interrupted run); else refused
+  int compress = 1;        ///< gzip level of the impact arrays
+  bool complete = true;    ///< mark the output complete (= 1) when no column is missing
+  std::vector<std::pair<std::string, std::string>> provenance; ///< attributes of /provenance
 };
 
-/// Writes the sweep atomically; an incomplete result is committed with complete = 0.
-void write_sweep_h5(const std::string& path, const ModalModel& model, const SweepSpec& spec, const SweepResult& result,
-                    const SweepMeta& meta);
+/// What a merge wrote, for the run's console summary.
+struct MergeResult {
+  int64_t lanes = 0, lanes_done = 0, impacts = 0;
+  int64_t failed = 0;                ///< lanes that ran and stopped early (lane_status other than 0 and 4)
+  std::vector<Band> bands;           ///< analyzed: the bands of chain value 0, start 0
+  int64_t class_lanes[8] = {};       ///< analyzed: lanes per label_code, every row
+  int64_t groups = 0, groups_multi = 0; ///< starts > 1, analyzed: frequencies (x chain values), with > 1 attractor
+  bool complete = false;
+};
+
+/// Joins part or sweep files of one run (same identity, non-overlapping columns) into the sweep file `out`, with the
+/// run description of `info_path`; writes it atomically.
+MergeResult merge_sweep_files(const std::string& info_path, const std::vector<std::string>& inputs, const std::string& out,
+                          const MergeOptions& opt);
 
 } // namespace vs

@@ -189,19 +189,20 @@ std::vector<LaneAnalysis> analyze_lanes(const ModalModel& model, const std::vect
   return out;
 }
 
+void add_to_bands(std::vector<Band>& bands, double omega_star, const LaneAnalysis& a) {
+  const bool same = !bands.empty() && bands.back().label_code == a.label_code && bands.back().period == a.period &&
+                    bands.back().impacts == a.impacts_per_cycle;
+  if (same) {
+    bands.back().omega_hi = omega_star;
+    ++bands.back().lanes;
+  } else {
+    bands.push_back({omega_star, omega_star, a.label_code, a.period, a.impacts_per_cycle, 1, a.label});
+  }
+}
+
 std::vector<Band> band_summary(const std::vector<double>& omega_star, const std::vector<LaneAnalysis>& a) {
   std::vector<Band> bands;
-  for (size_t l = 0; l < a.size(); ++l) {
-    const bool same = !bands.empty() && bands.back().label_code == a[l].label_code &&
-                      bands.back().period == a[l].period && bands.back().impacts == a[l].impacts_per_cycle;
-    if (same) {
-      bands.back().omega_hi = omega_star[l];
-      ++bands.back().lanes;
-    } else {
-      bands.push_back(
-          {omega_star[l], omega_star[l], a[l].label_code, a[l].period, a[l].impacts_per_cycle, 1, a[l].label});
-    }
-  }
+  for (size_t l = 0; l < a.size(); ++l) add_to_bands(bands, omega_star[l], a[l]);
   return bands;
 }
 

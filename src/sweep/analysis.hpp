@@ -69,6 +69,9 @@ std::vector<LaneAnalysis> analyze_lanes(const ModalModel& model, const std::vect
 Eigen::MatrixXd monodromy(const ModalModel& model, const LaneSpec& lane, const LaneStart& start, int p,
                           const KernelConfig& base);
 
+/// Extends the band list by one lane (the next in frequency order): the last band grows or a new one begins.
+void add_to_bands(std::vector<Band>& bands, double omega_star, const LaneAnalysis& a);
+
 /// Consecutive lanes of equal class, in the order of the lanes.
 std::vector<Band> band_summary(const std::vector<double>& omega_star, const std::vector<LaneAnalysis>& a);
 

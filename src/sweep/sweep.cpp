@@ -181,25 +181,18 @@ SweepResult run_continuation(const ModalModel& model, const std::vector<LaneSpec
     done += chains;
     if (progress) progress(done, n, elapsed());
   }
-  // Back to lane order (chain-major), one lane at a time; lanes never reached stay "not run".
+  // Back to lane order (chain-major), one lane at a time; the lanes of steps never reached are "not run".
   SweepResult out;
   out.lanes.offsets.assign(1, 0);
   out.lanes_done = done;
-  bool all = true;
-  for (int c = 0; c < chains && all; ++c)
-    for (int64_t i = 0; i < steps; ++i) {
-      if (per_step[i].status.empty()) {
-        all = false;
-        break;
-      }
-      append_results(out.lanes, lane_of(per_step[i], c, N, spec.kernel));
-    }
-  if (!all) { // interrupted: keep nothing partial in the middle of the lane order
-    out.lanes = LaneResults{};
-    out.lanes.offsets.assign(1, 0);
-    out.lanes_done = 0;
-  }
+  SweepResult not_run;
+  not_run.lanes.offsets.assign(1, 0);
+  pad_not_run(not_run, 1, N, spec.kernel);
+  for (int c = 0; c < chains; ++c)
+    for (int64_t i = 0; i < steps; ++i)
+      append_results(out.lanes, per_step[i].status.empty() ? not_run.lanes : lane_of(per_step[i], c, N, spec.kernel));
   pad_not_run(out, n, N, spec.kernel);
+  out.complete = done == n;
   out.seconds = elapsed();
   return out;
 }

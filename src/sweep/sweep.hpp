@@ -58,7 +58,8 @@ LaneResults lane_of(const LaneResults& r, int64_t c, int N, const KernelConfig& 
 /// Stepped-sine continuation: `chains` independent chains, each over `steps` frequencies; lane (c, i) is
 /// lanes[c * steps + i], and step i of every chain starts from the final state of step i - 1 (visited in
 /// ascending omega* for up, descending for down; the first step from its lane's entry of `first`, or rest). One kernel
-/// call per step advances all chains together, so the SIMD width is used by the chains.
+/// call per step advances all chains together, so the SIMD width is used by the chains. Interrupted, it keeps the
+/// steps finished (lanes_done = chains x steps); the lanes of the others are not run.
 SweepResult run_continuation(const ModalModel& model, const std::vector<LaneSpec>& lanes, int chains, bool up,
                              const SweepSpec& spec, const std::atomic<bool>& stop, const ProgressFn& progress,
                              const std::vector<LaneStart>* first = nullptr);

@@ -1,0 +1,20 @@
+// What differs between two runs with equal results: the command line, the host, the time, resumes; recorded in the
+// attributes of /provenance so that files compare by everything else.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vs::cli {
+
+/// Remembers the program's arguments (main calls it first).
+void set_command_line(int argc, char** argv);
+
+/// The arguments as one shell-quoted line.
+const std::string& command_line();
+
+/// The attributes of /provenance for a run that took `seconds` (resumed: continued an interrupted run).
+std::vector<std::pair<std::string, std::string>> provenance(double seconds, bool resumed);
+
+} // namespace vs::cli

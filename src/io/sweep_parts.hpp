@@ -1,0 +1,49 @@
+// The parts directory of a sweep in progress, OUT.parts/: the job file (the run's description), one complete HDF5
+// file per finished part, and a lock held by the run writing it. It survives any crash; --resume continues from it.
+#pragma once
+
+#include "io/sweep_h5.hpp"
+#include "sweep/sweep_job.hpp"
+
+#include <string>
+#include <vector>
+
+namespace vs {
+
+/// OUT.parts/ for an output path: creates or reopens it, locks it, and keeps finished parts there.
+class SweepPartsDir : public PartStore {
+public:
+  /// The directory of `out`'s run. Fresh (resume = false): refuses an existing directory (an interrupted run that
+  /// --resume would continue). Resume: requires the directory, or a complete = 0 OUT, and a job file whose identity
+  /// equals `identity`. Either way it takes the directory's lock (refused while another run holds it).
+  SweepPartsDir(const std::string& out, const SweepJob& job, const SweepRunInfo& info, bool resume);
+  /// Releases the lock (the directory stays unless remove() ran).
+  ~SweepPartsDir() override;
+  SweepPartsDir(const SweepPartsDir&) = delete;
+  SweepPartsDir& operator=(const SweepPartsDir&) = delete;
+
+  std::vector<ColumnRange> finished() const override;
+  void put(const PartResult& part) override;
+  std::vector<LaneStart> carry(int64_t boundary, bool ascending) const override;
+
+  /// Merges the finished parts into `out` (complete only when every column of the slice is there).
+  MergeResult merge_into(const std::string& out, const MergeOptions& opt) const;
+  /// Deletes the directory and everything in it (after a complete merge).
+  void remove();
+
+  /// The directory's path.
+  const std::string& path() const { return dir_; }
+
+private:
+  std::string part_path(const ColumnRange& c) const;
+
+  std::string dir_, identity_;
+  const SweepJob& job_;
+  int lock_fd_ = -1;
+  std::vector<ColumnRange> parts_;
+};
+
+/// The parts directory of an output path: "<out>.parts".
+std::string parts_dir_of(const std::string& out);
+
+} // namespace vs

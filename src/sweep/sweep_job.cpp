@@ -1,0 +1,228 @@
+#include "sweep/sweep_job.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace vs {
+
+namespace {
+
+// Kernel-side bytes one lane holds until its part is written: strobe ring, tangents, final state, impact capacity.
+int64_t lane_bytes(const SweepJob& job) {
+  const KernelConfig& k = job.spec.kernel;
+  const int64_t n2 = 2 * static_cast<int64_t>(job.model.modes);
+  const int64_t impacts = static_cast<int64_t>(k.record) * 4; // typical recorded impacts per lane, 24 bytes each
+  return 8 * (n2 * (k.strobe + 1) + n2 * k.tangents) + 4 * k.strobe + 24 * impacts + 256;
+}
+
+// Whether the grid's index order is its omega* order (ascending) or the reverse; 0 if neither.
+int grid_direction(const std::vector<double>& g) {
+  bool up = true, down = true;
+  for (size_t i = 1; i < g.size(); ++i) up &= g[i] > g[i - 1], down &= g[i] < g[i - 1];
+  return up ? 1 : down ? -1 : 0;
+}
+
+// Whether a continuation visits columns in ascending index order.
+bool visits_ascending(const SweepJob& job) {
+  return (job.continuation == "up") == (grid_direction(job.grid) >= 0);
+}
+
+// Lanes [from, from + count) of a results set in the order given by `order` (indices into r), as a new set.
+LaneResults reorder(const LaneResults& r, const std::vector<int64_t>& order, int N, const KernelConfig& cfg) {
+  LaneResults out;
+  out.offsets.assign(1, 0);
+  for (int64_t l : order) append_results(out, lane_of(r, l, N, cfg));
+  out.modes_propagated = r.modes_propagated;
+  return out;
+}
+
+template <class T> std::vector<T> permute(const std::vector<T>& v, const std::vector<int64_t>& order) {
+  std::vector<T> out;
+  out.reserve(order.size());
+  for (int64_t l : order) out.push_back(v[l]);
+  return out;
+}
+
+} // namespace
+
+int64_t part_columns(const SweepJob& job) {
+  if (job.auto_precision) return std::max<int64_t>(1, job.slice.width()); // blocks decide with their neighbours
+  if (!job.continuation.empty() && grid_direction(job.grid) == 0) return std::max<int64_t>(1, job.slice.width());
+  constexpr int64_t kPartBytes = int64_t{64} << 20, kMaxLanes = 65536, kMinLanes = 64;
+  int64_t lanes = job.part_lanes > 0 ? job.part_lanes : std::clamp(kPartBytes / lane_bytes(job), kMinLanes, kMaxLanes);
+  if (job.part_lanes <= 0) lanes -= lanes % 64;
+  return std::max<int64_t>(1, lanes / std::max<int64_t>(1, job.rows()));
+}
+
+void lanes_of(const SweepJob& job, const ColumnRange& columns, std::vector<LaneSpec>& lanes,
+              std::vector<LaneStart>& starts) {
+  lanes.clear();
+  starts.clear();
+  const std::vector<double> omega(job.grid.begin() + columns.first, job.grid.begin() + columns.last);
+  for (const Params& p : job.chain_params) {
+    const std::vector<LaneSpec> row = lanes_for(p, job.model.omega1, omega);
+    for (int k = 0; k < job.starts; ++k)
+      for (int64_t j = 0; j < columns.width(); ++j) {
+        lanes.push_back(row[j]);
+        starts.push_back(random_start(job.model, row[j], job.seed, columns.first + j, k, job.spread));
+      }
+  }
+}
+
+namespace {
+
+// Continuation over the part's columns: one kernel call per step for all rows; stops between steps.
+PartResult run_continuation_part(const SweepJob& job, const ColumnRange& columns,
+                                 const std::vector<LaneStart>* carry_in, const std::vector<LaneSpec>& lanes,
+                                 const std::vector<LaneStart>& starts, const std::atomic<bool>& stop,
+                                 const std::function<void(int64_t)>& progress) {
+  const int64_t R = job.rows(), w = columns.width();
+  const int N = job.model.modes;
+  const bool ascending = visits_ascending(job);
+  std::vector<LaneStart> first;
+  if (carry_in || job.starts > 1) {
+    first.assign(lanes.size(), LaneStart{});
+    const int64_t j0 = ascending ? 0 : w - 1;
+    for (int64_t r = 0; r < R; ++r) first[r * w + j0] = carry_in ? (*carry_in)[r] : starts[r * w + j0];
+  }
+  const ProgressFn report = [&](int64_t done, int64_t, double) {
+    if (progress) progress(done);
+  };
+  const SweepResult res = run_continuation(job.model, lanes, static_cast<int>(R), job.continuation == "up", job.spec,
+                                           stop, report, first.empty() ? nullptr : &first);
+  const int64_t steps = res.lanes_done / R;
+  PartResult part;
+  part.columns = ascending ? ColumnRange{columns.first, columns.first + steps}
+                           : ColumnRange{columns.last - steps, columns.last};
+  std::vector<int64_t> keep;
+  for (int64_t r = 0; r < R; ++r)
+    for (int64_t j = part.columns.first - columns.first; j < part.columns.last - columns.first; ++j)
+      keep.push_back(r * w + j);
+  part.lanes = reorder(res.lanes, keep, N, job.spec.kernel);
+  if (steps > 0) {
+    const int64_t last = ascending ? part.columns.last - 1 - columns.first : part.columns.first - columns.first;
+    for (int64_t r = 0; r < R; ++r) {
+      const int64_t l = r * w + last;
+      LaneStart s;
+      s.state = res.lanes.final_state[l];
+      s.eta.assign(res.lanes.final_eta.begin() + l * N, res.lanes.final_eta.begin() + (l + 1) * N);
+      s.eta_dot.assign(res.lanes.final_eta_dot.begin() + l * N, res.lanes.final_eta_dot.begin() + (l + 1) * N);
+      part.carry.push_back(std::move(s));
+    }
+  }
+  if (job.analyze && steps > 0) {
+    std::vector<LaneSpec> kept_lanes = permute(lanes, keep);
+    SweepResult kept{part.lanes, static_cast<int64_t>(keep.size()), true, 0};
+    part.analysis = analyze_lanes(job.model, kept_lanes, job.spec, kept, job.analysis);
+  }
+  return part;
+}
+
+} // namespace
+
+PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::vector<LaneStart>* carry_in,
+                    const std::atomic<bool>& stop, const std::function<void(int64_t lanes_done)>& progress) {
+  std::vector<LaneSpec> lanes;
+  std::vector<LaneStart> starts;
+  lanes_of(job, columns, lanes, starts);
+  if (!job.continuation.empty()) return run_continuation_part(job, columns, carry_in, lanes, starts, stop, progress);
+  const int64_t R = job.rows(), w = columns.width();
+  const int N = job.model.modes;
+  // The kernel takes the lanes column by column, so that an interrupted call has finished whole columns.
+  std::vector<int64_t> by_column;
+  for (int64_t j = 0; j < w; ++j)
+    for (int64_t r = 0; r < R; ++r) by_column.push_back(r * w + j);
+  const std::vector<LaneSpec> kernel_lanes = R > 1 ? permute(lanes, by_column) : lanes;
+  const std::vector<LaneStart> kernel_starts = R > 1 ? permute(starts, by_column) : starts;
+  const ProgressFn report = [&](int64_t done, int64_t, double) {
+    if (progress) progress(done);
+  };
+  PartResult part;
+  SweepResult res = job.auto_precision
+                        ? run_sweep_auto_precision(job.model, kernel_lanes, job.spec, job.precision_cfg, stop, report,
+                                                   job.starts > 1 ? &kernel_starts : nullptr, part.precision)
+                        : run_sweep(job.model, kernel_lanes, job.spec, stop, report,
+                                    job.starts > 1 ? &kernel_starts : nullptr);
+  const int64_t cols = res.complete ? w : res.lanes_done / R;
+  if (job.auto_precision && !res.complete) return PartResult{{columns.first, columns.first}, {}, {}, {}, {}, {}};
+  part.columns = {columns.first, columns.first + cols};
+  std::vector<int64_t> to_kernel(cols * R);                                   // row-major index -> kernel index
+  for (int64_t j = 0; j < cols; ++j)
+    for (int64_t r = 0; r < R; ++r) to_kernel[r * cols + j] = j * R + r;
+  if (cols < w) { // drop the unfinished lanes
+    std::vector<int64_t> first(cols * R);
+    for (int64_t l = 0; l < cols * R; ++l) first[l] = l;
+    res.lanes = reorder(res.lanes, first, N, job.spec.kernel);
+  }
+  if (job.analyze && cols > 0) {
+    const std::vector<LaneSpec> run_lanes(kernel_lanes.begin(), kernel_lanes.begin() + cols * R);
+    const SweepResult ran{res.lanes, cols * R, true, 0};
+    const std::vector<LaneAnalysis> a = analyze_lanes(job.model, run_lanes, job.spec, ran, job.analysis);
+    if (job.starts > 1) {
+      std::vector<std::vector<int>> groups; // group (c, j): the starts of chain value c at column j
+      const int C = static_cast<int>(job.chain_params.size()), K = job.starts;
+      for (int c = 0; c < C; ++c)
+        for (int64_t j = 0; j < cols; ++j) {
+          groups.emplace_back();
+          for (int k = 0; k < K; ++k) groups.back().push_back(static_cast<int>(j * R + c * K + k));
+        }
+      part.multistart = group_attractors(job.model, res.lanes, a, groups, job.spec.kernel.strobe, job.analysis);
+      part.multistart.attractor = permute(part.multistart.attractor, to_kernel);
+      part.multistart.basin_fraction = permute(part.multistart.basin_fraction, to_kernel);
+    }
+    part.analysis = R > 1 ? permute(a, to_kernel) : a;
+  }
+  part.lanes = R > 1 ? reorder(res.lanes, to_kernel, N, job.spec.kernel) : std::move(res.lanes);
+  return part;
+}
+
+std::vector<ColumnRange> missing_columns(const ColumnRange& within, std::vector<ColumnRange> done) {
+  std::sort(done.begin(), done.end(), [](const ColumnRange& a, const ColumnRange& b) { return a.first < b.first; });
+  std::vector<ColumnRange> gaps;
+  int64_t at = within.first;
+  for (const ColumnRange& d : done) {
+    if (d.last <= at || d.first >= within.last) continue;
+    if (d.first > at) gaps.push_back({at, d.first});
+    at = std::max(at, d.last);
+  }
+  if (at < within.last) gaps.push_back({at, within.last});
+  return gaps;
+}
+
+JobOutcome run_job(const SweepJob& job, PartStore& store, const std::atomic<bool>& stop, const ProgressFn& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const int64_t R = job.rows(), width = part_columns(job);
+  std::vector<ColumnRange> todo;
+  for (const ColumnRange& gap : missing_columns(job.slice, store.finished()))
+    for (int64_t a = gap.first; a < gap.last; a += width) todo.push_back({a, std::min(gap.last, a + width)});
+  const bool continuation = !job.continuation.empty(), ascending = continuation && visits_ascending(job);
+  if (continuation && !ascending) std::reverse(todo.begin(), todo.end());
+  JobOutcome out;
+  int64_t missing = 0;
+  for (const ColumnRange& c : todo) missing += c.width() * R;
+  const int64_t total = job.slice.width() * R;
+  out.lanes_done = total - missing;
+  if (progress) progress(out.lanes_done, total, 0);
+  for (const ColumnRange& c : todo) {
+    if (stop.load()) break;
+    std::vector<LaneStart> carry;
+    const bool first_visit = ascending ? c.first == job.slice.first : c.last == job.slice.last;
+    if (continuation && !first_visit) carry = store.carry(ascending ? c.first : c.last, ascending);
+    const int64_t before = out.lanes_done;
+    const PartResult part = run_part(job, c, carry.empty() ? nullptr : &carry, stop, [&](int64_t d) {
+      if (progress) progress(before + d, total, elapsed());
+    });
+    if (part.columns.width() > 0) store.put(part);
+    out.lanes_done += part.columns.width() * R;
+    out.lanes_run += part.columns.width() * R;
+    if (progress) progress(out.lanes_done, total, elapsed());
+    if (part.columns.width() < c.width()) break;
+  }
+  out.complete = out.lanes_done == total;
+  out.seconds = elapsed();
+  return out;
+}
+
+} // namespace vs

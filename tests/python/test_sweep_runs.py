@@ -1,0 +1,210 @@
+#!/usr/bin/python3
+"""Runs of any size through the real CLI: a sweep killed at random moments (SIGKILL, SIGINT, SIGTERM) and resumed
+equals the uninterrupted run dataset by dataset; slices joined by merge equal the single run; resume and merge
+refuse what they cannot continue or join (exit 2, files untouched); two runs cannot write one output.
+
+The reference is the uninterrupted run of the same command; tools/h5-same compares every dataset and attribute bit for
+bit, leaving out /provenance (wall time, command line, host, resume history).
+Run: VIBROSWEEP_CLI=build/vibrosweep /usr/bin/python3 tests/python/test_sweep_runs.py
+"""
+import hashlib
+import os
+import random
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+CLI = os.environ.get("VIBROSWEEP_CLI", os.path.join(HERE, "..", "..", "build", "vibrosweep"))
+
+import importlib.machinery  # noqa: E402
+import importlib.util  # noqa: E402
+
+_loader = importlib.machinery.SourceFileLoader("h5same", os.path.join(HERE, "..", "..", "tools", "h5-same"))
+_spec = importlib.util.spec_from_loader("h5same", _loader)
+h5same = importlib.util.module_from_spec(_spec)
+_loader.exec_module(h5same)
+
+# About 3 s on two cores, in parts of 128 lanes: a kill at a random moment falls inside some part.
+JOB = ["sweep", "--preset", "paper2007", "--omega", "0.5:3.5:3001", "--transient", "120", "--record", "20",
+       "--analyze", "--starts", "2", "--part-lanes", "128", "--threads", "2", "--quiet"]
+
+
+def run(args, **kw):
+    return subprocess.run([CLI] + args, capture_output=True, text=True, **kw)
+
+
+def same(a, b):
+    diffs = h5same.compare(a, b, ["/provenance"], set())
+    assert not diffs, "\n".join(diffs[:10])
+
+
+def digest(paths):
+    h = hashlib.sha256()
+    for p in sorted(paths):
+        with open(p, "rb") as f:
+            h.update(f.read())
+    return h.hexdigest()
+
+
+def tree(d):
+    out = []
+    for root, _, files in os.walk(d):
+        out += [os.path.join(root, f) for f in files]
+    return out
+
+
+def reference(tmp):
+    ref = os.path.join(tmp, "ref.h5")
+    r = run(JOB + ["--out", ref])
+    assert r.returncode == 0, r.stderr
+    assert not os.path.exists(ref + ".parts"), "a complete run removes its parts"
+    return ref
+
+
+def test_killed_at_random_moments_and_resumed_equals_the_uninterrupted_run(tmp, ref):
+    rng = random.Random(20)
+    for n, sig in enumerate([signal.SIGKILL, signal.SIGKILL, signal.SIGKILL, signal.SIGINT, signal.SIGTERM]):
+        out = os.path.join(tmp, f"k{n}.h5")
+        args = JOB + ["--out", out]
+        p = subprocess.Popen([CLI] + args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        time.sleep(rng.uniform(0.3, 2.0))
+        p.send_signal(sig)
+        _, err = p.communicate()
+        if p.returncode == 0:  # finished before the signal: nothing to resume
+            print(f"  signal {sig} came after the end")
+            same(out, ref)
+            continue
+        assert os.path.isdir(out + ".parts"), f"signal {sig}: no parts directory ({err})"
+        if sig == signal.SIGKILL:
+            assert p.returncode == -signal.SIGKILL
+            assert not os.path.exists(out), "the final name appears only for a complete or stopped run"
+        else:
+            assert p.returncode == 128 + sig, (p.returncode, err)
+            assert "--resume" in err, err
+        if n == 1:  # a kill during the resume too
+            q = subprocess.Popen([CLI] + args + ["--resume"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            time.sleep(0.5)
+            q.kill()
+            q.wait()
+        r = run(args + ["--resume"])
+        assert r.returncode == 0, r.stderr
+        assert not os.path.exists(out + ".parts")
+        same(out, ref)
+
+
+def test_slices_merged_equal_the_single_run(tmp, ref):
+    parts = []
+    for a, b in [(0, 700), (700, 701), (701, 3001)]:
+        out = os.path.join(tmp, f"s{a}.h5")
+        r = run(JOB + ["--lanes", f"{a}:{b}", "--out", out])
+        assert r.returncode == 0, r.stderr
+        parts.append(out)
+    merged = os.path.join(tmp, "merged.h5")
+    r = run(["merge"] + parts[::-1] + ["--out", merged])
+    assert r.returncode == 0, r.stderr
+    same(merged, ref)
+    # Two slices merged make a slice that merges with the third.
+    m2 = os.path.join(tmp, "m2.h5")
+    assert run(["merge", parts[0], parts[1], "--out", m2]).returncode == 0
+    m3 = os.path.join(tmp, "m3.h5")
+    assert run(["merge", m2, parts[2], "--out", m3]).returncode == 0
+    same(m3, ref)
+
+
+def test_merge_refuses_overlapping_missing_or_mismatched_slices(tmp):
+    job = JOB[:]
+    job[job.index("--transient") + 1] = "10"
+
+    def slice_(a, b, record="20"):
+        out = os.path.join(tmp, f"x{a}-{b}-{record}.h5")
+        args = job[:]
+        args[args.index("--record") + 1] = record
+        r = run(args + ["--lanes", f"{a}:{b}", "--out", out])
+        assert r.returncode == 0, r.stderr
+        return out
+    a, b, c = slice_(0, 1000), slice_(500, 2000), slice_(2000, 3001)
+    other = slice_(1000, 2000, record="21")
+    for inputs, why in [([a, b], "overlap"), ([a, c], "in no input"), ([a, other], "another run")]:
+        out = os.path.join(tmp, "bad.h5")
+        r = run(["merge"] + inputs + ["--out", out])
+        assert r.returncode == 2, (inputs, r.returncode, r.stderr)
+        assert why in r.stderr, r.stderr
+        assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+        assert not os.path.exists(out)
+    r = run(job + ["--lanes", "2000:4000", "--out", os.path.join(tmp, "no.h5")])
+    assert r.returncode == 2 and "--lanes" in r.stderr and "3001" in r.stderr, r.stderr
+
+
+def test_resume_refuses_what_it_cannot_continue(tmp, ref):
+    out = os.path.join(tmp, "r.h5")
+    r = run(JOB + ["--out", out, "--resume"])
+    assert r.returncode == 2 and "nothing to resume" in r.stderr, r.stderr
+    p = subprocess.Popen([CLI] + JOB + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    # A second run with the same output is refused while the first holds it.
+    r = run(JOB + ["--out", out, "--resume"])
+    assert r.returncode == 2 and "another run" in r.stderr, r.stderr
+    p.kill()
+    p.wait()
+    before = digest(tree(out + ".parts"))
+    changed = JOB[:]
+    changed[changed.index("--record") + 1] = "21"
+    r = run(changed + ["--out", out, "--resume"])
+    assert r.returncode == 2 and "differs" in r.stderr, r.stderr
+    r = run(JOB + ["--set", "contact.k=2e7", "--out", out, "--resume"])
+    assert r.returncode == 2 and "differs" in r.stderr, r.stderr
+    r = run(JOB + ["--out", out])  # fresh run over an interrupted one
+    assert r.returncode == 2 and "--resume" in r.stderr, r.stderr
+    assert digest(tree(out + ".parts")) == before, "a refused command changed the parts"
+    assert not os.path.exists(out)
+    assert run(JOB + ["--out", out, "--resume"]).returncode == 0
+    same(out, ref)
+    r = run(JOB + ["--out", out, "--resume"])  # complete: nothing left to resume
+    assert r.returncode == 2 and "nothing to resume" in r.stderr, r.stderr
+
+
+def test_a_snapshot_of_a_run_in_progress(tmp, ref):
+    out = os.path.join(tmp, "snap.h5")
+    p = subprocess.Popen([CLI] + JOB + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.2)
+    p.kill()
+    p.wait()
+    snap = os.path.join(tmp, "snapshot.h5")
+    r = run(["merge", out + ".parts", "--out", snap])
+    assert r.returncode == 0, r.stderr
+    import h5py
+    import numpy as np
+    with h5py.File(snap, "r") as s, h5py.File(ref, "r") as f:
+        assert s.attrs["complete"] == 0
+        done = s["lane_status"][:] != 4
+        assert 0 < done.sum() < done.size
+        assert np.array_equal(s["lane_status"][:][done], f["lane_status"][:][done])
+        assert np.array_equal(s["lyapunov_max"][:][done], f["lyapunov_max"][:][done])
+
+
+def main():
+    tests = [(k, v) for k, v in globals().items() if k.startswith("test_")]
+    passed = failed = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        ref = reference(tmp)
+        for name, fn in tests:
+            args = {"tmp": tmp}
+            if "ref" in fn.__code__.co_varnames[:fn.__code__.co_argcount]:
+                args["ref"] = ref
+            try:
+                fn(**args)
+                print(f"PASS {name}")
+                passed += 1
+            except AssertionError as e:
+                print(f"FAIL {name}: {e}")
+                failed += 1
+    print(f"{passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
