@@ -5,6 +5,7 @@
 #include "cli/run_options.hpp"
 #include "cli/terminal.hpp"
 #include "io/h5file.hpp"
+#include "io/map_scales.hpp"
 #include "model/modes.hpp"
 #include "model/param_input.hpp"
 #include "sweep/analysis.hpp"
@@ -144,6 +145,7 @@ Command add_map_command(CLI::App& app) {
             w.write_matrix("/floquet_max", std::span<const double>(fmax), ny, nx);
             w.write_matrix("/impulse_max", std::span<const double>(imax), ny, nx);
             w.write_vector("/modes_propagated", std::span<const int32_t>(modes_propagated));
+            annotate_map_scales(w, y.key);
             w.set_string_attr("/", "x_key", "omega_star");
             w.set_string_attr("/", "y_key", y.key);
             w.set_int_attr("/", "rows_done", static_cast<int64_t>(rows_done));

@@ -109,6 +109,38 @@ private:
   const H5Reader& r_;
 };
 
+// Dimensions, coordinates and CF attributes of a modal file (docs/modal-schema.md, "Reading with xarray"): the
+// grid /x, one mode dimension per state (/mode_state0, /mode_state1) and T01 over (S1 mode, S0 mode).
+void annotate_modal(H5Writer& w, std::size_t modes) {
+  w.make_dimension_scale("/x", "x");
+  w.set_cf_attrs("/x", "m", "global x of the shape samples");
+  struct Var {
+    const char *name, *units, *long_name;
+  };
+  const Var per_mode[] = {
+      {"omega_rad_s", "rad/s", "natural frequencies"},
+      {"omega_star", "1", "natural frequencies omega_i / omega_1"},
+      {"gamma", "kg^0.5", "participation factors Gamma_i"},
+      {"psi", "kg^-0.5", "contact influences psi_i = Y_i + d Theta_i"},
+      {"Y", "kg^-0.5", "centroid displacement of each mode"},
+      {"Theta", "kg^-0.5 m^-1", "body rotation of each mode"},
+      {"shapes", "kg^-0.5", "mode shapes phi_i(x)"},
+  };
+  for (int s = 0; s < 2; ++s) {
+    const std::string grp = state_group(s), dim = "/mode_state" + std::to_string(s);
+    w.make_dimension(dim, modes);
+    for (const Var& v : per_mode) {
+      const std::string path = grp + "/" + v.name;
+      w.attach_dimension_scale(path, dim, 0);
+      w.set_cf_attrs(path, v.units, std::string(v.long_name) + " of state S" + std::to_string(s));
+    }
+    w.attach_dimension_scale(grp + "/shapes", "/x", 1);
+  }
+  w.attach_dimension_scale("/T01", "/mode_state1", 0);
+  w.attach_dimension_scale("/T01", "/mode_state0", 1);
+  w.set_cf_attrs("/T01", "1", "state projection T01(p, q) = <M phi_q^(0), phi_p^(1)>");
+}
+
 } // namespace
 
 void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points, const std::string& params_toml) {
@@ -154,6 +186,7 @@ void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> t01 = m.T01;
   w.write_matrix("/T01", std::span<const double>(t01.data(), static_cast<std::size_t>(t01.size())),
                  static_cast<std::size_t>(t01.rows()), static_cast<std::size_t>(t01.cols()));
+  annotate_modal(w, n);
   w.commit();
 }
 
