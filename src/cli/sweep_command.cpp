@@ -151,7 +151,7 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
     return 128 + stop_signal(); // interrupted in the pilot: nothing to keep
   for (double v : chain_values) job.chain_params.push_back(chain.key.empty() ? p : chain_params(p, chain, v));
   job.model = std::move(src.model);
-  job.grid = spec.omega_star;
+  job.grid = std::move(spec.omega_star);
   spec.omega_star.clear();
   job.spec = spec;
   job.starts = o.starts;

@@ -428,14 +428,17 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<st
     merge_any(w, kPrecisionField, in, segs, rows, W, F);
     if (!in.empty()) w.copy_object(*in[0].file, "/precision_auto");
   }
-  std::vector<int32_t> chain_index, start_index, frequency_index;
+  const char* index_names[] = {"/lanes/chain_index", "/lanes/start_index", "/lanes/frequency_index"};
+  for (const char* name : index_names) w.create_vector<int32_t>(name, static_cast<size_t>(rows * W));
   for (int64_t r = 0; r < rows; ++r)
-    for (int64_t i = F; i < F + W; ++i)
-      chain_index.push_back(static_cast<int32_t>(r / K)), start_index.push_back(static_cast<int32_t>(r % K)),
-          frequency_index.push_back(static_cast<int32_t>(i));
-  write_field(w, "/lanes/chain_index", chain_index);
-  write_field(w, "/lanes/start_index", start_index);
-  write_field(w, "/lanes/frequency_index", frequency_index);
+    for (int64_t from = 0; from < W; from += kCopyPiece) { // lane (r, i): chain value r / K, start r % K, frequency i
+      const int64_t count = std::min<int64_t>(kCopyPiece, W - from);
+      std::vector<int32_t> c(count, static_cast<int32_t>(r / K)), k(count, static_cast<int32_t>(r % K)), f(count);
+      for (int64_t j = 0; j < count; ++j) f[j] = static_cast<int32_t>(F + from + j);
+      w.write_slab<int32_t>(index_names[0], r * W + from, std::span<const int32_t>(c));
+      w.write_slab<int32_t>(index_names[1], r * W + from, std::span<const int32_t>(k));
+      w.write_slab<int32_t>(index_names[2], r * W + from, std::span<const int32_t>(f));
+    }
   int64_t done = 0, propagated = 0;
   for (const Segment& s : segs)
     if (s.source >= 0) {
