@@ -190,7 +190,7 @@ int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::stri
   mo.provenance = provenance(run.seconds, resume);
   const MergeResult r = parts.merge_into(out, mo);
   if (r.complete) parts.remove();
-  if (job.analyze) std::fputs(band_report(r.bands, r.lanes / job.rows(), out, full_bands).c_str(), stdout);
+  if (job.analyze && !quiet) std::fputs(band_report(r.bands, r.lanes / job.rows(), out, full_bands).c_str(), stdout);
   if (job.auto_precision && !quiet) print_precision_selection(read_precision_selection(H5Reader(out)));
   if (job.analyze && job.spec.precision == Precision::Float && r.class_lanes[kLabelChaotic])
     std::fprintf(stderr,
@@ -198,7 +198,7 @@ int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::stri
                  "ones after a few Lyapunov times, so impacts there are not reproducible: use "
                  "--precision double for chaotic bands\n",
                  static_cast<long long>(r.class_lanes[kLabelChaotic]));
-  if (job.analyze && job.starts > 1)
+  if (job.analyze && job.starts > 1 && !quiet)
     std::printf("%lld of %lld frequencies have coexisting attractors (/starts)\n",
                 static_cast<long long>(r.groups_multi), static_cast<long long>(r.groups));
   if (!quiet)

@@ -1,6 +1,7 @@
 #include "io/sweep_h5.hpp"
 
 #include "io/auto_h5.hpp"
+#include "io/sweep_scales.hpp"
 #include "model/param_input.hpp"
 
 #include <algorithm>
@@ -403,7 +404,8 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<st
   H5Writer w(out);
   w.copy_attrs(info, "/", {"schema", "complete", "columns_first", "columns_last", "lanes_done", "modes_propagated", "slice_first",
                          "slice_last"});
-  if (info.has("/lanes/chain_values")) w.copy_object(info, "/lanes/chain_values");
+  if (info.has("/lanes/chain_values")) // read and written, not copied: a sweep file's copy is a dimension scale
+    write_field(w, "/lanes/chain_values", info.read_vector<double>("/lanes/chain_values"));
   if (info.has("/modes_auto")) w.copy_object(info, "/modes_auto");
   w.create_vector<double>("/omega_star", static_cast<size_t>(rows * W)); // per lane: each row repeats the grid
   for (int64_t r = 0; r < rows; ++r) w.write_slab<double>("/omega_star", r * W, std::span<const double>(omega));
@@ -426,7 +428,13 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<st
   }
   if (auto_precision) {
     merge_any(w, kPrecisionField, in, segs, rows, W, F);
-    if (!in.empty()) w.copy_object(*in[0].file, "/precision_auto");
+    if (!in.empty()) {
+      const H5Reader& f = *in[0].file;
+      write_field(w, "/precision_auto/sample_lane", f.read_vector<int64_t>("/precision_auto/sample_lane"));
+      write_field(w, "/precision_auto/sample_error", f.read_vector<double>("/precision_auto/sample_error"));
+      write_field(w, "/precision_auto/block_float", f.read_vector<int32_t>("/precision_auto/block_float"));
+      w.copy_attrs(f, "/precision_auto", {});
+    }
   }
   const char* index_names[] = {"/lanes/chain_index", "/lanes/start_index", "/lanes/frequency_index"};
   for (const char* name : index_names) w.create_vector<int32_t>(name, static_cast<size_t>(rows * W));
@@ -452,6 +460,11 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<st
     w.set_int_attr("/", "columns_last", opt.columns.last);
   }
   for (const auto& [k, v] : opt.provenance) w.set_string_attr("/provenance", k, v);
+  SweepScales scales;
+  scales.frequencies = static_cast<size_t>(W);
+  scales.rows = static_cast<size_t>(rows);
+  if (info.has_attr("/", "chain_key")) scales.chain_key = info.read_string_attr("/", "chain_key");
+  annotate_sweep_scales(w, scales);
   w.set_provenance(kSweepSchema);
   res.lanes_done = done;
   res.complete = opt.complete && done == rows * W;

@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cinttypes>
 #include <cstdio>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
@@ -84,6 +86,16 @@ SweepPartsDir::SweepPartsDir(const std::string& out, const SweepJob& job, const 
       parts_.push_back(c);
   }
   if (!resume) write_sweep_info(job_file, job, info);
+  // The output's partial files left by a run killed while merging (their process is gone).
+  const fs::path out_path(out);
+  const fs::path out_dir = out_path.parent_path().empty() ? fs::path(".") : out_path.parent_path();
+  const std::string stem = out_path.filename().string() + ".partial-";
+  for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!name.starts_with(stem)) continue;
+    const long pid = std::strtol(name.c_str() + stem.size(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
+  }
 }
 
 SweepPartsDir::~SweepPartsDir() {

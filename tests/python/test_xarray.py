@@ -169,9 +169,7 @@ class TestSweep(XarrayCase):
         s = self.path("s.h5")
         self.vibrosweep("sweep", "--preset", "paper2007", "--omega", "0.5:3.5:37", "--transient", "5",
                         "--record", "5", "--analyze", "--quiet", "--out", s)
-        if not is_scale(s, "omega_star"):
-            print("SKIP sweep: not annotated yet")
-            self.skipTest("sweep: not annotated yet (write_sweep_h5 does not call annotate_sweep_scales)")
+        self.assertTrue(is_scale(s, "omega_star"))
         groups = self.open_every_group(s)
         root, imp = groups[""], groups["impacts"]
         self.assertEqual(root.sizes["omega_star"], 37)
@@ -202,9 +200,7 @@ class TestSweep(XarrayCase):
         s = self.path("s2.h5")
         self.vibrosweep("sweep", "--preset", "paper2007", "--omega", "1.8:2.6:9", "--transient", "5",
                         "--record", "5", "--starts", "2", "--analyze", "--quiet", "--out", s)
-        if not has_scales(s, "lane_status"):
-            print("SKIP sweep --starts 2: not annotated yet")
-            self.skipTest("sweep --starts: not annotated yet (write_sweep_h5 does not call annotate_sweep_scales)")
+        self.assertTrue(has_scales(s, "lane_status"))
         groups = self.open_every_group(s)
         root = groups[""]
         self.assertEqual(root.lane_status.dims, ("lane",))
