@@ -39,6 +39,14 @@ include(cmake/cuda.cmake)
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(vibrosweep ${CLI_SOURCES})
 target_link_libraries(vibrosweep PRIVATE vibrosweep_core CLI11::CLI11)
+# MPI (Debian's OpenMPI): `mpirun -np K vibrosweep sweep ...` deals parts of a sweep to K ranks (docs/cluster.md).
+find_package(MPI COMPONENTS C QUIET)
+option(VIBROSWEEP_MPI "build the CLI with MPI (mpirun deals sweep parts to ranks)" ${MPI_C_FOUND})
+if(VIBROSWEEP_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(vibrosweep PRIVATE MPI::MPI_C)
+  target_compile_definitions(vibrosweep PRIVATE VIBROSWEEP_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
 
 enable_testing()
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp tests/support/*.cpp)
@@ -58,6 +66,13 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME sweep_runs COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
            /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_sweep_runs.py)
   set_tests_properties(sweep_runs PROPERTIES TIMEOUT 300)
+  find_program(VS_MPIRUN mpirun)
+  if(VIBROSWEEP_MPI AND VS_MPIRUN)
+    # mpirun -np 2 and -np 3 against the serial run, and a killed MPI run resumed (bit-identical files).
+    add_test(NAME mpi_sweep COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
+             /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_mpi_sweep.py)
+    set_tests_properties(mpi_sweep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  endif()
   # xarray opens the real program's files with named dimensions (tests/python/test_xarray.py): only where Debian's
   # python3 has xarray and h5netcdf (tools/install-deps installs them).
   execute_process(COMMAND /usr/bin/python3 -c "import xarray, h5netcdf" RESULT_VARIABLE VS_NO_XARRAY OUTPUT_QUIET

@@ -1,5 +1,6 @@
 // vibrosweep: repetitive-impact response of a beam-rigid body structure, swept over excitation frequency.
 #include "cli/commands.hpp"
+#include "cli/mpi_world.hpp"
 #include "cli/param_options.hpp"
 #include "cli/provenance.hpp"
 #include "io/h5file.hpp"
@@ -8,7 +9,20 @@
 #include <iostream>
 #include <vector>
 
-int main(int argc, char** argv) {
+namespace {
+
+// An error's exit code after printing it (on rank 0 only for errors every rank meets alike: parameters, usage).
+int report(const char* what, int code, bool same_on_every_rank) {
+  const vs::cli::World& w = vs::cli::world();
+  if (w.rank == 0)
+    std::cerr << "vibrosweep: " << what << "\n";
+  else if (!same_on_every_rank)
+    std::cerr << "vibrosweep: rank " << w.rank << ": " << what << "\n";
+  if (w.mpi && w.size > 1) vs::cli::abort_world(code); // the other ranks must not wait for this one
+  return code;
+}
+
+int run_program(int argc, char** argv) {
   vs::cli::set_command_line(argc, argv);
   CLI::App app{"vibrosweep: impact response of a beam-rigid body structure against a compliant stop"};
   app.require_subcommand(1);
@@ -25,17 +39,22 @@ int main(int argc, char** argv) {
     for (const auto& [sub, run] : commands)
       if (sub->parsed()) return run();
   } catch (const vs::ParamError& e) {
-    std::cerr << "vibrosweep: " << e.what() << "\n";
-    return 2;
+    return report(e.what(), 2, true);
   } catch (const vs::IoError& e) {
-    std::cerr << "vibrosweep: " << e.what() << "\n";
-    return 2;
+    return report(e.what(), 2, false);
   } catch (const vs::cli::UsageError& e) {
-    std::cerr << "vibrosweep: " << e.what() << "\n";
-    return 2;
+    return report(e.what(), 2, true);
   } catch (const std::exception& e) {
-    std::cerr << "vibrosweep: error: " << e.what() << "\n";
-    return 1;
+    return report((std::string("error: ") + e.what()).c_str(), 1, false);
   }
   return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  vs::cli::start_world(argc, argv);
+  const int code = run_program(argc, argv);
+  vs::cli::end_world();
+  return code;
 }

@@ -47,7 +47,7 @@ std::vector<std::pair<std::string, std::string>> provenance(double seconds, bool
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.3f", seconds);
   return {{"command_line", g_command_line}, {"host", host},          {"finished_utc", when},
-          {"seconds", secs},                {"ranks", "1"},          {"resumed", resumed ? "1" : "0"}};
+          {"seconds", secs},                {"resumed", resumed ? "1" : "0"}};
 }
 
 } // namespace vs::cli

@@ -10,6 +10,7 @@
 #include "io/sweep_parts.hpp"
 #include "sweep/band_report.hpp"
 #include "sweep/sweep_job.hpp"
+#include "cli/mpi_world.hpp"
 #include "cli/provenance.hpp"
 #include "kernels/cuda_backend.hpp"
 #include "model/param_input.hpp"
@@ -174,20 +175,55 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
   return std::nullopt;
 }
 
-/// Runs the job into OUT.parts, merges the finished parts into OUT and prints the run's summary.
+/// An MPI rank other than 0: computes the parts rank 0 deals it, into rank 0's parts directory.
+int run_worker(const SweepJob& job, const SweepRunInfo& info, const std::string& out) {
+  if (const int status = share_status(0); status != 0) return status; // rank 0 refused the run and said why
+  install_stop_handlers();
+  SweepPartsWriter writer(out, job, info.identity);
+  PartRequester source(job.rows());
+  const JobOutcome run = run_parts(job, writer, source, job.slice.width() * job.rows(), 0, stop_requested(), nullptr);
+  gather_on_root(run.busy_seconds);
+  return stop_requested().load() ? 128 + stop_signal() : 0;
+}
+
+/// Runs the job into OUT.parts (dealing parts to the other MPI ranks, if any), merges the finished parts into OUT
+/// and prints the run's summary.
 int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::string& out, bool resume, int compress,
                   bool quiet, bool full_bands) {
-  SweepPartsDir parts(out, job, info, resume);
+  if (world().rank != 0) return run_worker(job, info, out);
+  std::unique_ptr<SweepPartsDir> dir;
+  try {
+    dir = std::make_unique<SweepPartsDir>(out, job, info, resume);
+  } catch (...) {
+    share_status(2);
+    throw;
+  }
+  share_status(0);
+  SweepPartsDir& parts = *dir;
   install_stop_handlers();
   ProgressBar bar(quiet, job.spec.kernel.transient + job.spec.kernel.record, "lane-periods");
   const ProgressFn progress = [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); };
-  const JobOutcome run = run_job(job, parts, stop_requested(), progress);
+  const std::vector<ColumnRange> plan = plan_parts(job, parts);
+  int64_t missing = 0;
+  for (const ColumnRange& c : plan) missing += c.width() * job.rows();
+  const int64_t total = job.slice.width() * job.rows();
+  PartDealer dealer(plan, job.rows(), !job.continuation.empty(), stop_requested());
+  const JobOutcome run = run_parts(job, parts, dealer, total, total - missing, stop_requested(), progress);
+  dealer.finish();
+  const std::vector<double> busy = gather_on_root(run.busy_seconds);
   bar.finish();
   MergeOptions mo;
   mo.columns = job.slice;
   mo.allow_gaps = true;
   mo.compress = compress;
   mo.provenance = provenance(run.seconds, resume);
+  mo.provenance.emplace_back("ranks", std::to_string(world().size));
+  std::string busy_text;
+  for (double b : busy) {
+    if (!busy_text.empty()) busy_text += ' ';
+    busy_text += std::to_string(b);
+  }
+  mo.provenance.emplace_back("rank_busy_seconds", busy_text);
   const MergeResult r = parts.merge_into(out, mo);
   if (r.complete) parts.remove();
   if (job.analyze && !quiet) std::fputs(band_report(r.bands, r.lanes / job.rows(), out, full_bands).c_str(), stdout);

@@ -77,14 +77,7 @@ SweepPartsDir::SweepPartsDir(const std::string& out, const SweepJob& job, const 
     if (f.read_int_attr("/", "slice_first") != job.slice.first || f.read_int_attr("/", "slice_last") != job.slice.last)
       throw IoError("--resume: the run in " + dir_ + " computes other --lanes");
   }
-  for (const auto& e : fs::directory_iterator(dir_, ec)) {
-    const std::string name = e.path().filename().string();
-    ColumnRange c;
-    if (name.find(".partial-") != std::string::npos) // a part a killed run did not finish
-      fs::remove(e.path(), ec);
-    else if (parse_part_name(name, c))
-      parts_.push_back(c);
-  }
+  scan();
   if (!resume) write_sweep_info(job_file, job, info);
   // The output's partial files left by a run killed while merging (their process is gone).
   const fs::path out_path(out);
@@ -102,8 +95,8 @@ SweepPartsDir::~SweepPartsDir() {
   if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
-std::string SweepPartsDir::part_path(const ColumnRange& c) const {
-  return dir_ + "/cols-" + std::to_string(c.first) + "-" + std::to_string(c.last) + ".h5";
+std::string part_file(const std::string& dir, const ColumnRange& c) {
+  return dir + "/cols-" + std::to_string(c.first) + "-" + std::to_string(c.last) + ".h5";
 }
 
 std::vector<ColumnRange> SweepPartsDir::finished() const {
@@ -111,21 +104,46 @@ std::vector<ColumnRange> SweepPartsDir::finished() const {
 }
 
 void SweepPartsDir::put(const PartResult& part) {
-  write_sweep_part(part_path(part.columns), job_, part, identity_);
+  write_sweep_part(part_file(dir_, part.columns), job_, part, identity_);
   parts_.push_back(part.columns);
 }
 
 std::vector<LaneStart> SweepPartsDir::carry(int64_t boundary, bool ascending) const {
   for (const ColumnRange& c : parts_)
     if ((ascending ? c.last : c.first) == boundary)
-      return read_part_carry(H5Reader(part_path(c)), job_.rows(), job_.model.modes);
+      return read_part_carry(H5Reader(part_file(dir_, c)), job_.rows(), job_.model.modes);
   throw IoError(dir_ + ": no finished part ends at column " + std::to_string(boundary) + " to continue from");
 }
 
-MergeResult SweepPartsDir::merge_into(const std::string& out, const MergeOptions& opt) const {
+void SweepPartsDir::scan() {
+  parts_.clear();
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    ColumnRange c;
+    if (name.find(".partial-") != std::string::npos) // a part a killed run did not finish
+      fs::remove(e.path(), ec);
+    else if (parse_part_name(name, c))
+      parts_.push_back(c);
+  }
+}
+
+MergeResult SweepPartsDir::merge_into(const std::string& out, const MergeOptions& opt) {
+  scan();
   std::vector<std::string> inputs;
-  for (const ColumnRange& c : parts_) inputs.push_back(part_path(c));
+  for (const ColumnRange& c : parts_) inputs.push_back(part_file(dir_, c));
   return merge_sweep_files(dir_ + "/" + kJobFile, inputs, out, opt);
+}
+
+SweepPartsWriter::SweepPartsWriter(const std::string& out, const SweepJob& job, std::string identity)
+    : dir_(parts_dir_of(out)), identity_(std::move(identity)), job_(job) {}
+
+void SweepPartsWriter::put(const PartResult& part) {
+  write_sweep_part(part_file(dir_, part.columns), job_, part, identity_);
+}
+
+std::vector<LaneStart> SweepPartsWriter::carry(int64_t, bool) const {
+  throw IoError(dir_ + ": a continuation's carry is read by the rank that holds the directory");
 }
 
 void SweepPartsDir::remove() {

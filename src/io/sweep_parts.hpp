@@ -26,8 +26,9 @@ public:
   void put(const PartResult& part) override;
   std::vector<LaneStart> carry(int64_t boundary, bool ascending) const override;
 
-  /// Merges the finished parts into `out` (complete only when every column of the slice is there).
-  MergeResult merge_into(const std::string& out, const MergeOptions& opt) const;
+  /// Merges the finished parts (those on disk now, other processes' included) into `out`; complete only when every
+  /// column of the slice is there.
+  MergeResult merge_into(const std::string& out, const MergeOptions& opt);
   /// Deletes the directory and everything in it (after a complete merge).
   void remove();
 
@@ -35,13 +36,30 @@ public:
   const std::string& path() const { return dir_; }
 
 private:
-  std::string part_path(const ColumnRange& c) const;
+  void scan(); ///< lists the finished parts on disk, removing the temporaries of killed writers
 
   std::string dir_, identity_;
   const SweepJob& job_;
   int lock_fd_ = -1;
   std::vector<ColumnRange> parts_;
 };
+
+/// Writes parts into a parts directory another process holds (an MPI worker; rank 0 owns the lock and the merge).
+class SweepPartsWriter : public PartStore {
+public:
+  SweepPartsWriter(const std::string& out, const SweepJob& job, std::string identity);
+  std::vector<ColumnRange> finished() const override { return {}; }
+  void put(const PartResult& part) override;
+  /// Never needed: a continuation runs on the rank that holds the directory.
+  std::vector<LaneStart> carry(int64_t boundary, bool ascending) const override;
+
+private:
+  std::string dir_, identity_;
+  const SweepJob& job_;
+};
+
+/// The path of a part's file in a parts directory.
+std::string part_file(const std::string& dir, const ColumnRange& c);
 
 /// The parts directory of an output path: "<out>.parts".
 std::string parts_dir_of(const std::string& out);

@@ -190,39 +190,62 @@ std::vector<ColumnRange> missing_columns(const ColumnRange& within, std::vector<
   return gaps;
 }
 
-JobOutcome run_job(const SweepJob& job, PartStore& store, const std::atomic<bool>& stop, const ProgressFn& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  const int64_t R = job.rows(), width = part_columns(job);
+std::vector<ColumnRange> plan_parts(const SweepJob& job, const PartStore& store) {
+  const int64_t width = part_columns(job);
   std::vector<ColumnRange> todo;
   for (const ColumnRange& gap : missing_columns(job.slice, store.finished()))
     for (int64_t a = gap.first; a < gap.last; a += width) todo.push_back({a, std::min(gap.last, a + width)});
+  if (!job.continuation.empty() && !visits_ascending(job)) std::reverse(todo.begin(), todo.end());
+  return todo;
+}
+
+std::optional<ColumnRange> PlanSource::next() {
+  if (at_ == plan_.size()) return std::nullopt;
+  return plan_[at_++];
+}
+
+JobOutcome run_parts(const SweepJob& job, PartStore& store, PartSource& source, int64_t total, int64_t done_before,
+                     const std::atomic<bool>& stop, const ProgressFn& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const int64_t R = job.rows();
   const bool continuation = !job.continuation.empty(), ascending = continuation && visits_ascending(job);
-  if (continuation && !ascending) std::reverse(todo.begin(), todo.end());
   JobOutcome out;
-  int64_t missing = 0;
-  for (const ColumnRange& c : todo) missing += c.width() * R;
-  const int64_t total = job.slice.width() * R;
-  out.lanes_done = total - missing;
-  if (progress) progress(out.lanes_done, total, 0);
-  for (const ColumnRange& c : todo) {
-    if (stop.load()) break;
+  out.lanes_done = done_before;
+  auto report = [&](int64_t here) {
+    source.poll();
+    if (progress) progress(here + source.lanes_elsewhere(), total, elapsed());
+  };
+  report(out.lanes_done);
+  while (!stop.load()) {
+    const std::optional<ColumnRange> c = source.next();
+    if (!c) break;
     std::vector<LaneStart> carry;
-    const bool first_visit = ascending ? c.first == job.slice.first : c.last == job.slice.last;
-    if (continuation && !first_visit) carry = store.carry(ascending ? c.first : c.last, ascending);
+    const bool first_visit = ascending ? c->first == job.slice.first : c->last == job.slice.last;
+    if (continuation && !first_visit) carry = store.carry(ascending ? c->first : c->last, ascending);
     const int64_t before = out.lanes_done;
-    const PartResult part = run_part(job, c, carry.empty() ? nullptr : &carry, stop, [&](int64_t d) {
-      if (progress) progress(before + d, total, elapsed());
-    });
+    const auto started = std::chrono::steady_clock::now();
+    const PartResult part =
+        run_part(job, *c, carry.empty() ? nullptr : &carry, stop, [&](int64_t d) { report(before + d); });
     if (part.columns.width() > 0) store.put(part);
+    out.busy_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     out.lanes_done += part.columns.width() * R;
     out.lanes_run += part.columns.width() * R;
-    if (progress) progress(out.lanes_done, total, elapsed());
-    if (part.columns.width() < c.width()) break;
+    report(out.lanes_done);
+    if (part.columns.width() < c->width()) break;
   }
   out.complete = out.lanes_done == total;
   out.seconds = elapsed();
   return out;
+}
+
+JobOutcome run_job(const SweepJob& job, PartStore& store, const std::atomic<bool>& stop, const ProgressFn& progress) {
+  const std::vector<ColumnRange> plan = plan_parts(job, store);
+  int64_t missing = 0;
+  for (const ColumnRange& c : plan) missing += c.width() * job.rows();
+  const int64_t total = job.slice.width() * job.rows();
+  PlanSource source(plan);
+  return run_parts(job, store, source, total, total - missing, stop, progress);
 }
 
 } // namespace vs

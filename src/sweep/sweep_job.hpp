@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,10 +87,41 @@ struct JobOutcome {
   int64_t lanes_done = 0;   ///< lanes of the slice in the store (finished before or now)
   int64_t lanes_run = 0;    ///< lanes computed by this call
   double seconds = 0;
+  double busy_seconds = 0;  ///< time spent computing parts (the rest: waiting, writing progress)
 };
 
-/// Runs the columns of job.slice that the store does not hold, part by part, putting each part as it finishes;
-/// stops between parts (keeping a stopped part's finished columns) once `stop` is set.
+/// Hands out the parts a process computes: all of them in order, or (MPI) those a coordinating rank deals to it.
+class PartSource {
+public:
+  virtual ~PartSource() = default;
+  /// The next part to compute; none when the work is out (or stopped).
+  virtual std::optional<ColumnRange> next() = 0;
+  /// Called often while a part runs (between blocks of lanes, from the calling thread): serves other processes.
+  virtual void poll() {}
+  /// Lanes finished elsewhere so far (by the processes this source deals to).
+  virtual int64_t lanes_elsewhere() const { return 0; }
+};
+
+/// The parts of job.slice that the store does not hold, in the order they must run (a continuation's visiting order).
+std::vector<ColumnRange> plan_parts(const SweepJob& job, const PartStore& store);
+
+/// The parts of a plan in order, in this process.
+class PlanSource : public PartSource {
+public:
+  explicit PlanSource(std::vector<ColumnRange> plan) : plan_(std::move(plan)) {}
+  std::optional<ColumnRange> next() override;
+
+private:
+  std::vector<ColumnRange> plan_;
+  size_t at_ = 0;
+};
+
+/// Runs the parts `source` hands out, putting each as it finishes; stops between parts (keeping a stopped part's
+/// finished columns) once `stop` is set. `total` lanes (for progress) of which `done_before` were finished before.
+JobOutcome run_parts(const SweepJob& job, PartStore& store, PartSource& source, int64_t total, int64_t done_before,
+                     const std::atomic<bool>& stop, const ProgressFn& progress);
+
+/// Runs the columns of job.slice that the store does not hold, part by part, in this process (plan_parts, run_parts).
 JobOutcome run_job(const SweepJob& job, PartStore& store, const std::atomic<bool>& stop, const ProgressFn& progress);
 
 /// The column ranges of `within` not covered by `done`, in ascending order.
