@@ -2,6 +2,7 @@
 // file per finished part, and a lock held by the run writing it. It survives any crash; --resume continues from it.
 #pragma once
 
+#include "io/run_dir.hpp"
 #include "io/sweep_h5.hpp"
 #include "sweep/sweep_job.hpp"
 
@@ -17,10 +18,6 @@ public:
   /// --resume would continue). Resume: requires the directory, or a complete = 0 OUT, and a job file whose identity
   /// equals `identity`. Either way it takes the directory's lock (refused while another run holds it).
   SweepPartsDir(const std::string& out, const SweepJob& job, const SweepRunInfo& info, bool resume);
-  /// Releases the lock (the directory stays unless remove() ran).
-  ~SweepPartsDir() override;
-  SweepPartsDir(const SweepPartsDir&) = delete;
-  SweepPartsDir& operator=(const SweepPartsDir&) = delete;
 
   std::vector<ColumnRange> finished() const override;
   void put(const PartResult& part) override;
@@ -33,14 +30,14 @@ public:
   void remove();
 
   /// The directory's path.
-  const std::string& path() const { return dir_; }
+  const std::string& path() const { return dir_.path(); }
 
 private:
   void scan(); ///< lists the finished parts on disk, removing the temporaries of killed writers
 
-  std::string dir_, identity_;
+  RunDir dir_;
+  std::string identity_;
   const SweepJob& job_;
-  int lock_fd_ = -1;
   std::vector<ColumnRange> parts_;
 };
 
@@ -61,7 +58,5 @@ private:
 /// The path of a part's file in a parts directory.
 std::string part_file(const std::string& dir, const ColumnRange& c);
 
-/// The parts directory of an output path: "<out>.parts".
-std::string parts_dir_of(const std::string& out);
 
 } // namespace vs
