@@ -4,14 +4,18 @@
 #include "cli/param_options.hpp"
 #include "cli/run_options.hpp"
 #include "cli/terminal.hpp"
+#include "cli/provenance.hpp"
 #include "io/h5file.hpp"
-#include "io/map_scales.hpp"
+#include "io/map_h5.hpp"
+#include "io/sweep_h5.hpp"
+#include "sweep/sweep_job.hpp"
 #include "model/modes.hpp"
 #include "model/param_input.hpp"
 #include "sweep/analysis.hpp"
 #include "sweep/sweep.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -75,7 +79,7 @@ Command add_map_command(CLI::App& app) {
     ParamOptions params;
     RunOptions run;
     std::string x, y, out;
-    bool quiet = false;
+    bool quiet = false, resume = false;
     AnalysisConfig analysis;
   };
   auto opt = std::make_shared<MapOptions>();
@@ -90,6 +94,7 @@ Command add_map_command(CLI::App& app) {
   sub->add_option("--out", opt->out, "output HDF5 file (docs/sweep-schema.md)")->required();
   sub->add_option("--pmax", opt->analysis.pmax, "longest period searched (default 64)");
   sub->add_flag("--quiet", opt->quiet, "no progress bar");
+  sub->add_flag("--resume", opt->resume, "continue the interrupted map that was writing --out (OUT.parts)");
   return {sub, [opt]() {
             const Params p = opt->params.load();
             SweepSpec spec = opt->run.spec();
@@ -105,62 +110,55 @@ Command add_map_command(CLI::App& app) {
             for (double v : y.values) rows.push_back(with_value(p, y.key, v, k_b)); // all rows valid before work
             check_writable(opt->out);
             spec.kernel = analysis_kernel(spec.kernel, opt->analysis);
-            spec.omega_star = x.values;
             const size_t nx = x.values.size(), ny = y.values.size();
-            std::vector<int32_t> period(nx * ny, 0), impacts(nx * ny, 0), code(nx * ny, kLabelFailed);
-            std::vector<double> lyap(nx * ny, 0), imax(nx * ny, 0), fmax(nx * ny, 0);
-            std::vector<int32_t> modes_propagated(ny, 0);
+            ModalSource src = opt->run.modal(p);
+            // Row r is a sweep of the x grid with row r's parameters (and, for a structural key, its own modes).
+            auto row_job = [&](size_t r, ModalModel model) {
+              SweepJob job;
+              job.model = std::move(model);
+              job.chain_params = {rows[r]};
+              job.grid = x.values;
+              job.spec = spec;
+              job.analyze = true;
+              job.analysis = opt->analysis;
+              job.slice = {0, static_cast<int64_t>(nx)};
+              return job;
+            };
+            MapRunInfo info;
+            info.x = x.values, info.y = y.values, info.y_key = y.key, info.params_toml = to_toml(p);
+            info.transient = spec.kernel.transient, info.record = spec.kernel.record, info.pmax = opt->analysis.pmax;
+            {
+              SweepRunInfo base;
+              base.modal_source = src.source;
+              char axis[96];
+              std::snprintf(axis, sizeof axis, "map.y = %s %zu %a %a\n", y.key.c_str(), ny, y.values.front(),
+                            y.values.back());
+              info.identity = job_identity(row_job(0, src.model), base) + axis;
+              for (double v : y.values) info.identity += std::to_string(v) + " ";
+            }
+            MapPartsDir parts(opt->out, info, opt->resume);
             install_stop_handlers();
             ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
-            ModalSource src = opt->run.modal(p);
-            size_t rows_done = 0;
+            const auto t0 = std::chrono::steady_clock::now();
             for (size_t r = 0; r < ny && !stop_requested().load(); ++r) {
-              if (y.structural) src.model = solve_modes(rows[r]).modal();
-              const std::vector<LaneSpec> lanes = lanes_for(rows[r], src.model.omega1, x.values);
-              const std::atomic<bool> never{false};
-              const SweepResult res = run_sweep(src.model, lanes, spec, never, nullptr);
-              const std::vector<LaneAnalysis> a = analyze_lanes(src.model, lanes, spec, res, opt->analysis);
-              modes_propagated[r] = res.lanes.modes_propagated;
-              for (size_t c = 0; c < nx; ++c) {
-                const size_t at = r * nx + c;
-                period[at] = a[c].period;
-                impacts[at] = a[c].impacts_per_cycle;
-                code[at] = a[c].label_code;
-                lyap[at] = a[c].lyapunov;
-                fmax[at] = a[c].floquet_max;
-                for (int64_t i = res.lanes.offsets[c]; i < res.lanes.offsets[c + 1]; ++i)
-                  imax[at] = std::max(imax[at], res.lanes.impacts[i].impulse_star);
-              }
-              ++rows_done;
-              bar.update(static_cast<int64_t>((r + 1) * nx), static_cast<int64_t>(nx * ny), 0);
+              if (missing_columns({0, static_cast<int64_t>(nx)}, parts.row(static_cast<int>(r)).finished()).empty())
+                continue;
+              const SweepJob job = row_job(r, y.structural ? solve_modes(rows[r]).modal() : src.model);
+              run_job(job, parts.row(static_cast<int>(r)), stop_requested(), [&](int64_t d, int64_t, double) {
+                const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                bar.update(static_cast<int64_t>(r * nx) + d, static_cast<int64_t>(nx * ny), s);
+              });
             }
             bar.finish();
-            H5Writer w(opt->out);
-            w.write_vector("/x", std::span<const double>(x.values));
-            w.write_vector("/y", std::span<const double>(y.values));
-            w.write_matrix("/period", std::span<const int32_t>(period), ny, nx);
-            w.write_matrix("/impacts_per_cycle", std::span<const int32_t>(impacts), ny, nx);
-            w.write_matrix("/label_code", std::span<const int32_t>(code), ny, nx);
-            w.write_matrix("/lyapunov_max", std::span<const double>(lyap), ny, nx);
-            w.write_matrix("/floquet_max", std::span<const double>(fmax), ny, nx);
-            w.write_matrix("/impulse_max", std::span<const double>(imax), ny, nx);
-            w.write_vector("/modes_propagated", std::span<const int32_t>(modes_propagated));
-            annotate_map_scales(w, y.key);
-            w.set_string_attr("/", "x_key", "omega_star");
-            w.set_string_attr("/", "y_key", y.key);
-            w.set_int_attr("/", "rows_done", static_cast<int64_t>(rows_done));
-            w.set_int_attr("/", "transient", spec.kernel.transient);
-            w.set_int_attr("/", "record", spec.kernel.record);
-            w.set_int_attr("/", "analysis_pmax", opt->analysis.pmax);
-            w.set_string_attr("/", "params_toml", to_toml(p));
-            w.set_provenance("vibrosweep-map-1");
-            if (rows_done == ny) {
-              w.commit();
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (parts.merge_into(opt->out, provenance(seconds, opt->resume))) {
+              parts.remove();
               return 0;
             }
-            w.commit_incomplete();
-            std::fprintf(stderr, "vibrosweep: interrupted; %zu of %zu rows kept in %s (complete = 0)\n", rows_done, ny,
-                         opt->out.c_str());
+            std::fprintf(stderr,
+                         "vibrosweep: interrupted; the finished cells are kept in %s (complete = 0); the same command "
+                         "with --resume continues from %s\n",
+                         opt->out.c_str(), parts.path().c_str());
             return 128 + stop_signal();
           }};
 }

@@ -369,9 +369,47 @@ void H5Writer::write_string_slab(const std::string& name, std::size_t offset, co
     throw fail_hdf5(path_, obj, "cannot write the dataset");
 }
 
+template <H5Scalar T>
+void H5Writer::create_matrix(const std::string& name, std::size_t rows, std::size_t cols, T fill) {
+  const std::string obj = absolute(name);
+  if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
+  const hsize_t dims[2] = {rows, cols};
+  Hid space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+  Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!space.ok() || !dcpl.ok() || H5Pset_fill_value(dcpl, H5Type<T>::memory(), &fill) < 0 ||
+      H5Pset_fill_time(dcpl, H5D_FILL_TIME_IFSET) < 0)
+    throw fail_hdf5(path_, obj, "cannot describe the dataset");
+  const Hid lcpl = intermediate_groups();
+  Hid dset(H5Dcreate2(file(), obj.c_str(), H5Type<T>::stored(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
+}
+
+template <H5Scalar T>
+void H5Writer::write_row_slab(const std::string& name, std::size_t row, std::size_t col, std::span<const T> values) {
+  const std::string obj = absolute(name);
+  if (values.empty()) return;
+  Hid dset(H5Dopen2(file(), obj.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot open the dataset");
+  Hid fspace(H5Dget_space(dset), H5Sclose);
+  hsize_t dims[2] = {0, 0};
+  if (!fspace.ok() || H5Sget_simple_extent_ndims(fspace) != 2) throw fail(path_, obj, "is not a 2-D dataset");
+  H5Sget_simple_extent_dims(fspace, dims, nullptr);
+  if (row >= dims[0] || col > dims[1] || values.size() > dims[1] - col)
+    throw fail(path_, obj, "row " + std::to_string(row) + ", columns [" + std::to_string(col) + ", " +
+                               std::to_string(col + values.size()) + ") outside its " + shape_text(std::span<const hsize_t>(dims, 2)));
+  const hsize_t start[2] = {row, col}, count[2] = {1, values.size()};
+  const hsize_t n = values.size();
+  Hid mspace(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  if (H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
+      H5Dwrite(dset, H5Type<T>::memory(), mspace, fspace, H5P_DEFAULT, values.data()) < 0)
+    throw fail_hdf5(path_, obj, "cannot write the dataset");
+}
+
 #define VS_H5_SLAB_WRITERS(T)                                                                                          \
   template void H5Writer::create_vector<T>(const std::string&, std::size_t, const Chunking&, T);                      \
-  template void H5Writer::write_slab<T>(const std::string&, std::size_t, std::span<const T>);
+  template void H5Writer::write_slab<T>(const std::string&, std::size_t, std::span<const T>);                         \
+  template void H5Writer::create_matrix<T>(const std::string&, std::size_t, std::size_t, T);                          \
+  template void H5Writer::write_row_slab<T>(const std::string&, std::size_t, std::size_t, std::span<const T>);
 VS_H5_SLAB_WRITERS(double)
 VS_H5_SLAB_WRITERS(float)
 VS_H5_SLAB_WRITERS(std::int32_t)

@@ -85,6 +85,11 @@ public:
   void create_vector(const std::string& name, std::size_t length, const Chunking& layout = {}, T fill = T{});
   /// Writes values into elements [offset, offset + size) of a 1-D dataset made by create_vector.
   template <H5Scalar T> void write_slab(const std::string& name, std::size_t offset, std::span<const T> values);
+  /// Creates a rows x cols dataset of T filled with `fill`, to be written in row segments by write_row_slab.
+  template <H5Scalar T> void create_matrix(const std::string& name, std::size_t rows, std::size_t cols, T fill = T{});
+  /// Writes values into row `row`, columns [col, col + size) of a 2-D dataset made by create_matrix.
+  template <H5Scalar T>
+  void write_row_slab(const std::string& name, std::size_t row, std::size_t col, std::span<const T> values);
   /// Creates a 1-D dataset of `length` variable-length UTF-8 strings (empty until written by write_string_slab).
   void create_strings(const std::string& name, std::size_t length);
   /// Writes strings into elements [offset, offset + size) of a dataset made by create_strings.

@@ -77,7 +77,11 @@ template <class T> void write_field(H5Writer& w, const char* name, const std::ve
 std::string job_identity(const SweepJob& job, const SweepRunInfo& info) {
   std::string s = "identity = vibrosweep-sweep-identity-1\n";
   auto line = [&](const std::string& k, const std::string& v) { s += k + " = " + v + "\n"; };
-  for (size_t c = 0; c < job.chain_params.size(); ++c) line("params[" + std::to_string(c) + "]", "\n" + to_toml(job.chain_params[c]));
+  for (size_t c = 0; c < job.chain_params.size(); ++c) {
+    std::string toml = "\n";
+    toml += to_toml(job.chain_params[c]);
+    line("params[" + std::to_string(c) + "]", toml);
+  }
   line("grid.count", std::to_string(job.grid.size()));
   line("grid.hash", std::to_string(fnv1a(job.grid.data(), job.grid.size() * sizeof(double))));
   if (!job.grid.empty()) line("grid.first", hex(job.grid.front())), line("grid.last", hex(job.grid.back()));

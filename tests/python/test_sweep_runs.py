@@ -188,6 +188,39 @@ def test_a_snapshot_of_a_run_in_progress(tmp, ref):
         assert np.array_equal(s["lyapunov_max"][:][done], f["lyapunov_max"][:][done])
 
 
+MAP = ["map", "--preset", "paper2007", "--x", "omega:1.8:3.2:301", "--y", "contact.k:5e6:4e7:6", "--transient", "400",
+       "--record", "20", "--threads", "2", "--quiet"]
+
+
+def test_a_map_killed_or_stopped_within_a_row_and_resumed_equals_the_uninterrupted_map(tmp):
+    ref = os.path.join(tmp, "map-ref.h5")
+    t0 = time.monotonic()
+    r = run(MAP + ["--out", ref])
+    assert r.returncode == 0, r.stderr
+    took = time.monotonic() - t0
+    for n, sig in enumerate([signal.SIGKILL, signal.SIGINT]):
+        out = os.path.join(tmp, f"map{n}.h5")
+        p = subprocess.Popen([CLI] + MAP + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        time.sleep(took * (0.3 + 0.3 * n))
+        p.send_signal(sig)
+        _, err = p.communicate()
+        if p.returncode == 0:
+            print(f"  map: signal {sig} came after the end")
+        else:
+            assert os.path.isdir(out + ".parts"), err
+            if sig == signal.SIGINT:
+                assert p.returncode == 128 + sig, (p.returncode, err)
+                import h5py
+                with h5py.File(out, "r") as f:  # the finished cells are kept, and match the full map's
+                    assert f.attrs["complete"] == 0 and 0 < f.attrs["cells_done"] < 6 * 301
+                    with h5py.File(ref, "r") as g:
+                        done = f["label_code"][()] != 7
+                        assert (f["lyapunov_max"][()][done] == g["lyapunov_max"][()][done]).all()
+            r = run(MAP + ["--out", out, "--resume"])
+            assert r.returncode == 0, r.stderr
+        same(out, ref)
+
+
 def main():
     tests = [(k, v) for k, v in globals().items() if k.startswith("test_")]
     passed = failed = 0

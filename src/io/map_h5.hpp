@@ -1,0 +1,46 @@
+// The map file (schema vibrosweep-map-1): period, impacts per cycle, class, Lyapunov exponent, largest Floquet
+// multiplier and peak impulse over (omega*, one parameter), written as rows finish into OUT.parts and merged.
+#pragma once
+
+#include "io/run_dir.hpp"
+#include "sweep/sweep_job.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vs {
+
+/// What a map file records about its run besides the cells.
+struct MapRunInfo {
+  std::vector<double> x, y; ///< omega* and the parameter's values
+  std::string y_key;
+  std::string params_toml; ///< the base parameter set
+  int transient = 0, record = 0, pmax = 0;
+  std::string identity; ///< every input that decides the results (job_identity of the base row, the axes)
+};
+
+/// The parts directory of a map: one part file per finished (row, column range).
+class MapPartsDir {
+public:
+  /// Fresh or resumed as RunDir says; writes the job file when fresh.
+  MapPartsDir(const std::string& out, const MapRunInfo& info, bool resume);
+  ~MapPartsDir();
+
+  /// The store of row r's parts (the row's SweepJob runs into it).
+  PartStore& row(int r);
+  /// Merges the finished parts (cells not run: class failed, zeros) into `out`; complete when every cell is there.
+  bool merge_into(const std::string& out, const std::vector<std::pair<std::string, std::string>>& provenance);
+  /// Deletes the directory (after a complete merge).
+  void remove() { dir_.remove(); }
+  /// The directory's path.
+  const std::string& path() const { return dir_.path(); }
+
+private:
+  class RowStore;
+  RunDir dir_;
+  MapRunInfo info_;
+  std::vector<std::unique_ptr<RowStore>> rows_;
+};
+
+} // namespace vs
