@@ -4,6 +4,7 @@
 #include "cli/param_options.hpp"
 #include "cli/run_options.hpp"
 #include "cli/terminal.hpp"
+#include "cli/mpi_world.hpp"
 #include "cli/provenance.hpp"
 #include "io/h5file.hpp"
 #include "io/map_h5.hpp"
@@ -96,6 +97,8 @@ Command add_map_command(CLI::App& app) {
   sub->add_flag("--quiet", opt->quiet, "no progress bar");
   sub->add_flag("--resume", opt->resume, "continue the interrupted map that was writing --out (OUT.parts)");
   return {sub, [opt]() {
+            if (world().size > 1)
+              throw UsageError("map: runs under mpirun are not supported yet (sweep is); run map as one process");
             const Params p = opt->params.load();
             SweepSpec spec = opt->run.spec();
             const Axis x = parse_axis(opt->x, "--x", "omega");

@@ -1,11 +1,13 @@
 // `vibrosweep trace`: one frequency's time history (y*, gap, state, modal coordinates, base) and event times.
 #include "cli/commands.hpp"
+#include "cli/provenance.hpp"
 #include "cli/param_options.hpp"
 #include "cli/run_options.hpp"
 #include "io/h5file.hpp"
 #include "io/trace_h5.hpp"
 #include "model/param_input.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
 
@@ -37,8 +39,10 @@ Command add_trace_command(CLI::App& app) {
             check_writable(opt->out);
             const ModalSource src = run.modal(p);
             const LaneSpec lane = lanes_for(p, src.model.omega1, {opt->omega}).front();
+            const auto t0 = std::chrono::steady_clock::now();
             const Trace tr = run_trace(src.model, lane, spec.kernel);
-            write_trace_h5(opt->out, src.model, lane, spec.kernel, tr, to_toml(p));
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            write_trace_h5(opt->out, src.model, lane, spec.kernel, tr, to_toml(p), provenance(seconds, false));
             std::fprintf(stderr, "%zu samples, %zu switches, %zu impacts recorded\n", tr.time_star.size(),
                          tr.switch_time_star.size(), tr.impacts.impacts.size());
             return 0;

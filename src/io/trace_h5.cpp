@@ -49,7 +49,8 @@ void annotate_trace(H5Writer& w, std::size_t modes, std::size_t events, std::siz
 } // namespace
 
 void write_trace_h5(const std::string& path, const ModalModel& model, const LaneSpec& lane, const KernelConfig& cfg,
-                    const Trace& tr, const std::string& params_toml) {
+                    const Trace& tr, const std::string& params_toml,
+                    const std::vector<std::pair<std::string, std::string>>& provenance) {
   H5Writer w(path);
   const size_t n = tr.time_star.size(), N = static_cast<size_t>(model.modes);
   w.write_vector("/time_star", std::span<const double>(tr.time_star));
@@ -79,6 +80,7 @@ void write_trace_h5(const std::string& path, const ModalModel& model, const Lane
   w.set_int_attr("/", "samples_per_period", cfg.steps_per_period);
   w.set_int_attr("/", "lane_status", tr.impacts.status[0]);
   w.set_string_attr("/", "params_toml", params_toml);
+  for (const auto& [k, v] : provenance) w.set_string_attr("/provenance", k, v);
   w.set_provenance("vibrosweep-trace-1");
   w.commit();
 }

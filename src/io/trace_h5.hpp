@@ -5,11 +5,14 @@
 #include "model/modal_model.hpp"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vs {
 
-/// Writes a trace atomically.
+/// Writes a trace atomically; `provenance` becomes the attributes of /provenance (command line, host, time).
 void write_trace_h5(const std::string& path, const ModalModel& model, const LaneSpec& lane, const KernelConfig& cfg,
-                    const Trace& tr, const std::string& params_toml);
+                    const Trace& tr, const std::string& params_toml,
+                    const std::vector<std::pair<std::string, std::string>>& provenance = {});
 
 } // namespace vs
