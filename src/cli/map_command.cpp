@@ -1,19 +1,19 @@
 // `vibrosweep map`: a 2-D chart of period, impacts per cycle and largest Lyapunov exponent over
 // (excitation frequency, one parameter), with the modal data recomputed per row where the structure changes.
 #include "cli/commands.hpp"
+#include "cli/mpi_world.hpp"
 #include "cli/param_options.hpp"
+#include "cli/provenance.hpp"
 #include "cli/run_options.hpp"
 #include "cli/terminal.hpp"
-#include "cli/mpi_world.hpp"
-#include "cli/provenance.hpp"
 #include "io/h5file.hpp"
 #include "io/map_h5.hpp"
 #include "io/sweep_h5.hpp"
-#include "sweep/sweep_job.hpp"
 #include "model/modes.hpp"
 #include "model/param_input.hpp"
 #include "sweep/analysis.hpp"
 #include "sweep/sweep.hpp"
+#include "sweep/sweep_job.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -37,22 +37,22 @@ Command add_merge_command(CLI::App& app) {
             MergeOptions mo;
             mo.compress = opt->compress;
             std::string info;
-            std::vector<std::string> inputs;
+            std::vector<MergeInput> inputs;
             if (opt->inputs.size() == 1 && fs::is_directory(opt->inputs[0], ec)) { // a run in progress: a snapshot
               const fs::path dir(opt->inputs[0]);
               info = (dir / "job.h5").string();
               if (!fs::exists(info, ec)) throw IoError(dir.string() + ": no job.h5: not a vibrosweep parts directory");
               for (const auto& e : fs::directory_iterator(dir, ec)) {
                 const std::string name = e.path().filename().string();
-                if (name.starts_with("cols-") && name.ends_with(".h5")) inputs.push_back(e.path().string());
+                if (name.starts_with("cols-") && name.ends_with(".h5")) inputs.push_back({e.path().string(), {}});
               }
               const H5Reader job(info);
               mo.columns = {job.read_int_attr("/", "slice_first"), job.read_int_attr("/", "slice_last")};
               mo.allow_gaps = true;
             } else {
-              inputs = opt->inputs;
               int64_t first = INT64_MAX, last = 0;
-              for (const std::string& p : inputs) {
+              for (const std::string& p : opt->inputs) {
+                inputs.push_back({p, {}});
                 const H5Reader f(p);
                 if (!f.has_attr("/", "schema") || f.read_string_attr("/", "schema") != "vibrosweep-sweep-1")
                   throw IoError(p + ": not a vibrosweep sweep file");

@@ -13,7 +13,8 @@ std::string g_command_line;
 // A word as the shell reads it back: bare when safe, else in single quotes.
 std::string quoted(const std::string& w) {
   bool safe = !w.empty();
-  for (char c : w) safe &= std::isalnum(static_cast<unsigned char>(c)) || std::string("-_./:=,+@%").find(c) != std::string::npos;
+  for (char c : w)
+    safe &= std::isalnum(static_cast<unsigned char>(c)) || std::string("-_./:=,+@%").find(c) != std::string::npos;
   if (safe) return w;
   std::string q = "'";
   for (char c : w) {
@@ -46,8 +47,11 @@ std::vector<std::pair<std::string, std::string>> provenance(double seconds, bool
   std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.3f", seconds);
-  return {{"command_line", g_command_line}, {"host", host},          {"finished_utc", when},
-          {"seconds", secs},                {"resumed", resumed ? "1" : "0"}};
+  return {{"command_line", g_command_line},
+          {"host", host},
+          {"finished_utc", when},
+          {"seconds", secs},
+          {"resumed", resumed ? "1" : "0"}};
 }
 
 } // namespace vs::cli

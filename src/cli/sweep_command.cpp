@@ -1,23 +1,23 @@
 // `vibrosweep sweep`: the impact response over a grid of excitation frequencies, written to HDF5.
 #include "cli/auto_options.hpp"
 #include "cli/commands.hpp"
+#include "cli/mpi_world.hpp"
 #include "cli/param_options.hpp"
+#include "cli/provenance.hpp"
 #include "cli/run_options.hpp"
 #include "cli/terminal.hpp"
-#include "io/h5file.hpp"
 #include "io/auto_h5.hpp"
+#include "io/h5file.hpp"
 #include "io/sweep_h5.hpp"
 #include "io/sweep_parts.hpp"
-#include "sweep/band_report.hpp"
-#include "sweep/sweep_job.hpp"
-#include "cli/mpi_world.hpp"
-#include "cli/provenance.hpp"
 #include "kernels/cuda_backend.hpp"
 #include "model/param_input.hpp"
 #include "model/params.hpp"
 #include "sweep/analysis.hpp"
+#include "sweep/band_report.hpp"
 #include "sweep/multistart.hpp"
 #include "sweep/sweep.hpp"
+#include "sweep/sweep_job.hpp"
 
 #include <cstdio>
 #include <memory>
@@ -39,8 +39,8 @@ struct SweepOptions {
   std::string continuation, chain;
   AutoOptions autos;
   std::string backend = "cpu";
-  int compress = 1; ///< gzip level of the impact arrays
-  std::string lanes;       ///< --lanes FIRST:LAST
+  int compress = 1;  ///< gzip level of the impact arrays
+  std::string lanes; ///< --lanes FIRST:LAST
   bool resume = false, full_bands = false;
   int64_t part_lanes = 0; ///< --part-lanes
 };

@@ -1,7 +1,7 @@
 // `vibrosweep trace`: one frequency's time history (y*, gap, state, modal coordinates, base) and event times.
 #include "cli/commands.hpp"
-#include "cli/provenance.hpp"
 #include "cli/param_options.hpp"
+#include "cli/provenance.hpp"
 #include "cli/run_options.hpp"
 #include "io/h5file.hpp"
 #include "io/trace_h5.hpp"

@@ -395,8 +395,10 @@ void H5Writer::write_row_slab(const std::string& name, std::size_t row, std::siz
   if (!fspace.ok() || H5Sget_simple_extent_ndims(fspace) != 2) throw fail(path_, obj, "is not a 2-D dataset");
   H5Sget_simple_extent_dims(fspace, dims, nullptr);
   if (row >= dims[0] || col > dims[1] || values.size() > dims[1] - col)
-    throw fail(path_, obj, "row " + std::to_string(row) + ", columns [" + std::to_string(col) + ", " +
-                               std::to_string(col + values.size()) + ") outside its " + shape_text(std::span<const hsize_t>(dims, 2)));
+    throw fail(path_, obj,
+               "row " + std::to_string(row) + ", columns [" + std::to_string(col) + ", " +
+                   std::to_string(col + values.size()) + ") outside its " +
+                   shape_text(std::span<const hsize_t>(dims, 2)));
   const hsize_t start[2] = {row, col}, count[2] = {1, values.size()};
   const hsize_t n = values.size();
   Hid mspace(H5Screate_simple(1, &n, nullptr), H5Sclose);
@@ -406,9 +408,9 @@ void H5Writer::write_row_slab(const std::string& name, std::size_t row, std::siz
 }
 
 #define VS_H5_SLAB_WRITERS(T)                                                                                          \
-  template void H5Writer::create_vector<T>(const std::string&, std::size_t, const Chunking&, T);                      \
-  template void H5Writer::write_slab<T>(const std::string&, std::size_t, std::span<const T>);                         \
-  template void H5Writer::create_matrix<T>(const std::string&, std::size_t, std::size_t, T);                          \
+  template void H5Writer::create_vector<T>(const std::string&, std::size_t, const Chunking&, T);                       \
+  template void H5Writer::write_slab<T>(const std::string&, std::size_t, std::span<const T>);                          \
+  template void H5Writer::create_matrix<T>(const std::string&, std::size_t, std::size_t, T);                           \
   template void H5Writer::write_row_slab<T>(const std::string&, std::size_t, std::size_t, std::span<const T>);
 VS_H5_SLAB_WRITERS(double)
 VS_H5_SLAB_WRITERS(float)
@@ -488,7 +490,8 @@ void H5Writer::copy_attrs(const H5Reader& from, const std::string& object, const
     Hid mtype(H5Tget_native_type(type, H5T_DIR_ASCEND), H5Tclose);
     const hssize_t n = H5Sget_simple_extent_npoints(space);
     std::vector<unsigned char> buf(static_cast<std::size_t>(std::max<hssize_t>(n, 1)) * H5Tget_size(mtype));
-    if (n > 0 && H5Aread(attr, mtype, buf.data()) < 0) throw fail_hdf5(from.path(), obj, "cannot read attribute " + name);
+    if (n > 0 && H5Aread(attr, mtype, buf.data()) < 0)
+      throw fail_hdf5(from.path(), obj, "cannot read attribute " + name);
     write_attr(path_, obj, dst, name, type, mtype, space, buf.data());
     if (H5Tis_variable_str(type) > 0) H5Dvlen_reclaim(mtype, space, H5P_DEFAULT, buf.data());
   }
@@ -731,7 +734,7 @@ std::vector<std::size_t> H5Reader::shape(const std::string& name) const {
   template std::vector<T> H5Reader::read_vector<T>(const std::string&) const;                                          \
   template std::vector<T> H5Reader::read_vector<T>(const std::string&, std::size_t) const;                             \
   template Array2<T> H5Reader::read_matrix<T>(const std::string&) const;                                               \
-  template Array2<T> H5Reader::read_matrix<T>(const std::string&, std::size_t, std::size_t) const;                \
+  template Array2<T> H5Reader::read_matrix<T>(const std::string&, std::size_t, std::size_t) const;                     \
   template std::vector<T> H5Reader::read_slab<T>(const std::string&, std::size_t, std::size_t) const;
 VS_H5_READERS(double)
 VS_H5_READERS(float)

@@ -119,8 +119,8 @@ bool MapPartsDir::merge_into(const std::string& out,
         w.write_row_slab<int32_t>(name, r, c.first, std::span<const int32_t>(f.read_vector<int32_t>(name, c.width())));
       for (const char* name : kDoubleCells)
         w.write_row_slab<double>(name, r, c.first, std::span<const double>(f.read_vector<double>(name, c.width())));
-      modes_propagated[r] = std::max<int32_t>(modes_propagated[r],
-                                              static_cast<int32_t>(f.read_int_attr("/", "modes_propagated")));
+      modes_propagated[r] =
+          std::max<int32_t>(modes_propagated[r], static_cast<int32_t>(f.read_int_attr("/", "modes_propagated")));
       row_cells += c.width();
     }
     cells += row_cells;

@@ -20,8 +20,8 @@ public:
   RunDir(const RunDir&) = delete;
   RunDir& operator=(const RunDir&) = delete;
 
-  const std::string& path() const { return dir_; }                     ///< the directory
-  std::string job_file() const { return dir_ + "/job.h5"; }             ///< the run's description
+  const std::string& path() const { return dir_; }                              ///< the directory
+  std::string job_file() const { return dir_ + "/job.h5"; }                     ///< the run's description
   std::string file(const std::string& name) const { return dir_ + "/" + name; } ///< a file in the directory
   /// The names of the finished files in the directory; the temporaries of killed writers are deleted.
   std::vector<std::string> finished_files() const;

@@ -33,13 +33,17 @@ struct LaneField {
 
 constexpr LaneField kStatusFields[] = {{"/lane_status", Kind::I32, Axis::Lane, kLaneNotRun},
                                        {"/switches", Kind::I64, Axis::Lane, 0}};
-constexpr LaneField kAnalysisFields[] = {
-    {"/period", Kind::I32, Axis::Lane, 0},         {"/impacts_per_cycle", Kind::I32, Axis::Lane, 0},
-    {"/label_code", Kind::I32, Axis::Lane, kLabelFailed}, {"/lyapunov_max", Kind::F64, Axis::Lane, 0},
-    {"/lyapunov_err", Kind::F64, Axis::Lane, 0},   {"/lyapunov_benettin", Kind::F64, Axis::Lane, 0},
-    {"/floquet_max", Kind::F64, Axis::Lane, 0},    {"/floquet_arg", Kind::F64, Axis::Lane, 0},
-    {"/bifurcation_flag", Kind::I32, Axis::Lane, 0}, {"/graze_approach", Kind::F64, Axis::Lane, 0},
-    {"/grazing_flag", Kind::I32, Axis::Lane, 0}};
+constexpr LaneField kAnalysisFields[] = {{"/period", Kind::I32, Axis::Lane, 0},
+                                         {"/impacts_per_cycle", Kind::I32, Axis::Lane, 0},
+                                         {"/label_code", Kind::I32, Axis::Lane, kLabelFailed},
+                                         {"/lyapunov_max", Kind::F64, Axis::Lane, 0},
+                                         {"/lyapunov_err", Kind::F64, Axis::Lane, 0},
+                                         {"/lyapunov_benettin", Kind::F64, Axis::Lane, 0},
+                                         {"/floquet_max", Kind::F64, Axis::Lane, 0},
+                                         {"/floquet_arg", Kind::F64, Axis::Lane, 0},
+                                         {"/bifurcation_flag", Kind::I32, Axis::Lane, 0},
+                                         {"/graze_approach", Kind::F64, Axis::Lane, 0},
+                                         {"/grazing_flag", Kind::I32, Axis::Lane, 0}};
 constexpr LaneField kStartsFields[] = {{"/starts/attractor", Kind::I32, Axis::Lane, 0},
                                        {"/starts/basin_fraction", Kind::F64, Axis::Lane, 0},
                                        {"/starts/attractor_count", Kind::I32, Axis::Group, 0}};
@@ -62,10 +66,10 @@ std::string hex(double v) {
 }
 
 const char* precision_name(const SweepJob& job) {
-  return job.auto_precision                         ? "auto"
+  return job.auto_precision                        ? "auto"
          : job.spec.precision == Precision::Double ? "double"
          : job.spec.precision == Precision::Float  ? "float"
-                                                    : "long double";
+                                                   : "long double";
 }
 
 template <class T> void write_field(H5Writer& w, const char* name, const std::vector<T>& v) {
@@ -222,7 +226,8 @@ ColumnRange sweep_file_columns(const H5Reader& f) {
 
 std::vector<LaneStart> read_part_carry(const H5Reader& f, int64_t rows, int N) {
   const auto state = f.read_vector<int32_t>("/carry/state", rows);
-  const auto eta = f.read_vector<double>("/carry/eta", rows * N), eta_dot = f.read_vector<double>("/carry/eta_dot", rows * N);
+  const auto eta = f.read_vector<double>("/carry/eta", rows * N),
+             eta_dot = f.read_vector<double>("/carry/eta_dot", rows * N);
   std::vector<LaneStart> out(rows);
   for (int64_t r = 0; r < rows; ++r) {
     out[r].state = state[r];
@@ -232,12 +237,35 @@ std::vector<LaneStart> read_part_carry(const H5Reader& f, int64_t rows, int N) {
   return out;
 }
 
+std::vector<ColumnRange> finished_columns(const H5Reader& f) {
+  const ColumnRange c = sweep_file_columns(f);
+  const int64_t rows = f.read_int_attr("/", "chains") * f.read_int_attr("/", "starts"), W = c.width();
+  std::vector<char> ran(W, 1);
+  for (int64_t r = 0; r < rows; ++r)
+    for (int64_t from = 0; from < W; from += kCopyPiece) {
+      const int64_t count = std::min<int64_t>(kCopyPiece, W - from);
+      const auto st = f.read_slab<int32_t>("/lane_status", r * W + from, count);
+      for (int64_t j = 0; j < count; ++j) ran[from + j] &= st[j] != kLaneNotRun;
+    }
+  std::vector<ColumnRange> out;
+  for (int64_t j = 0; j < W; ++j)
+    if (ran[j]) {
+      if (!out.empty() && out.back().last == c.first + j)
+        ++out.back().last;
+      else
+        out.push_back({c.first + j, c.first + j + 1});
+    }
+  return out;
+}
+
 namespace {
 
-// One input of a merge, opened, with its columns.
+// Columns of an input file that a merge takes: `columns` of the file that stores `stored`.
 struct Input {
-  std::unique_ptr<H5Reader> file;
-  ColumnRange columns;
+  std::shared_ptr<H5Reader> file;
+  ColumnRange columns, stored;
+  /// Where lane (row r, column col) is in the file's per-lane datasets.
+  int64_t at(int64_t r, int64_t col) const { return r * stored.width() + (col - stored.first); }
 };
 
 // A run of output columns [first, last): from input `source`, or no input (-1: lanes not run).
@@ -254,8 +282,7 @@ void merge_field(H5Writer& w, const LaneField& f, const std::vector<Input>& in, 
   for (int64_t r = 0; r < rows; ++r)
     for (const Segment& s : segs) {
       if (s.source < 0) continue;
-      const int64_t wi = in[s.source].columns.width();
-      const auto v = in[s.source].file->read_slab<T>(f.name, r * wi, wi);
+      const auto v = in[s.source].file->read_slab<T>(f.name, in[s.source].at(r, s.columns.first), s.columns.width());
       w.write_slab<T>(f.name, r * W + (s.columns.first - F), std::span<const T>(v));
     }
 }
@@ -273,7 +300,13 @@ void merge_any(H5Writer& w, const LaneField& f, const std::vector<Input>& in, co
 int64_t merge_impacts(H5Writer& w, const std::vector<Input>& in, const std::vector<Segment>& segs, int64_t rows,
                       int64_t W, int compress) {
   int64_t total = 0;
-  for (const Input& i : in) total += static_cast<int64_t>(i.file->shape(kImpactArrays[0]).at(0));
+  for (int64_t r = 0; r < rows; ++r)
+    for (const Segment& s : segs)
+      if (s.source >= 0) {
+        const Input& i = in[s.source];
+        total += i.file->read_slab<int64_t>("/impacts/offsets", i.at(r, s.columns.last), 1)[0] -
+                 i.file->read_slab<int64_t>("/impacts/offsets", i.at(r, s.columns.first), 1)[0];
+      }
   const Chunking big{.chunk = 1 << 16, .deflate = compress, .shuffle = true};
   for (const char* name : kImpactArrays) w.create_vector<double>(name, static_cast<size_t>(total), big);
   w.create_vector<int64_t>("/impacts/offsets", static_cast<size_t>(rows * W + 1));
@@ -286,7 +319,7 @@ int64_t merge_impacts(H5Writer& w, const std::vector<Input>& in, const std::vect
       std::vector<int64_t> out(width, at);
       if (s.source >= 0) {
         const H5Reader& f = *in[s.source].file;
-        const auto off = f.read_slab<int64_t>("/impacts/offsets", r * width, width + 1);
+        const auto off = f.read_slab<int64_t>("/impacts/offsets", in[s.source].at(r, s.columns.first), width + 1);
         for (int64_t j = 0; j < width; ++j) out[j] = at + off[j + 1] - off[0];
         for (int64_t from = off[0]; from < off[width]; from += kCopyPiece) {
           const int64_t count = std::min<int64_t>(kCopyPiece, off[width] - from);
@@ -314,9 +347,10 @@ void merge_labels_and_bands(H5Writer& w, const std::vector<Input>& in, const std
       std::vector<int32_t> code(width, kLabelFailed), period(width, 0), q(width, 0);
       if (s.source >= 0) {
         const H5Reader& f = *in[s.source].file;
-        code = f.read_slab<int32_t>("/label_code", r * width, width);
-        period = f.read_slab<int32_t>("/period", r * width, width);
-        q = f.read_slab<int32_t>("/impacts_per_cycle", r * width, width);
+        const int64_t from = in[s.source].at(r, s.columns.first);
+        code = f.read_slab<int32_t>("/label_code", from, width);
+        period = f.read_slab<int32_t>("/period", from, width);
+        q = f.read_slab<int32_t>("/impacts_per_cycle", from, width);
       }
       std::vector<std::string> labels;
       for (int64_t j = 0; j < width; ++j) {
@@ -348,22 +382,30 @@ IoError merge_error(const std::string& what) {
 
 } // namespace
 
-MergeResult merge_sweep_files(const std::string& info_path, const std::vector<std::string>& inputs, const std::string& out,
-                          const MergeOptions& opt) {
+MergeResult merge_sweep_files(const std::string& info_path, const std::vector<MergeInput>& inputs,
+                              const std::string& out, const MergeOptions& opt) {
   const H5Reader info(info_path);
   const std::string identity = info.read_string_attr("/", "identity");
   std::vector<Input> in;
-  for (const std::string& p : inputs) {
-    Input i{std::make_unique<H5Reader>(p), {}};
+  for (const MergeInput& mi : inputs) {
+    const std::string& p = mi.path;
+    Input i{std::make_shared<H5Reader>(p), {}, {}};
     const std::string schema = i.file->has_attr("/", "schema") ? i.file->read_string_attr("/", "schema") : "";
     if (schema != kPartSchema && schema != kSweepSchema)
       throw merge_error(p + ": not a vibrosweep sweep or part file (schema '" + schema + "')");
     if (!i.file->has_attr("/", "identity") || i.file->read_string_attr("/", "identity") != identity)
       throw merge_error(p + ": made by another run (its parameters, grid or options differ from " + info_path + ")");
-    if (i.file->has_attr("/", "complete") && i.file->read_int_attr("/", "complete") != 1)
+    if (mi.ranges.empty() && i.file->has_attr("/", "complete") && i.file->read_int_attr("/", "complete") != 1)
       throw merge_error(p + ": an incomplete run (complete = 0); resume it first");
-    i.columns = sweep_file_columns(*i.file);
-    in.push_back(std::move(i));
+    i.stored = sweep_file_columns(*i.file);
+    if (mi.ranges.empty()) {
+      i.columns = i.stored;
+      in.push_back(std::move(i));
+    }
+    for (const ColumnRange& c : mi.ranges) {
+      if (c.first < i.stored.first || c.last > i.stored.last) throw merge_error(p + ": holds no such columns");
+      in.push_back({i.file, c, i.stored});
+    }
   }
   std::sort(in.begin(), in.end(), [](const Input& a, const Input& b) { return a.columns.first < b.columns.first; });
   const int64_t F = opt.columns.first, W = opt.columns.width();
@@ -372,12 +414,11 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<st
   for (int s = 0; s < static_cast<int>(in.size()); ++s) {
     const ColumnRange c = in[s].columns;
     if (c.first < at || c.last > opt.columns.last)
-      throw merge_error(inputs.size() > 1 && c.first < at
-                            ? "columns [" + std::to_string(c.first) + ", " + std::to_string(c.last) +
-                                  ") overlap another input"
-                            : "columns [" + std::to_string(c.first) + ", " + std::to_string(c.last) +
-                                  ") lie outside the output's [" + std::to_string(F) + ", " +
-                                  std::to_string(opt.columns.last) + ")");
+      throw merge_error(
+          inputs.size() > 1 && c.first < at
+              ? "columns [" + std::to_string(c.first) + ", " + std::to_string(c.last) + ") overlap another input"
+              : "columns [" + std::to_string(c.first) + ", " + std::to_string(c.last) + ") lie outside the output's [" +
+                    std::to_string(F) + ", " + std::to_string(opt.columns.last) + ")");
     if (c.first > at) segs.push_back({{at, c.first}, -1});
     if (c.width() > 0) segs.push_back({c, s});
     at = c.last;
@@ -394,11 +435,13 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<st
   const bool auto_precision = info.read_string_attr("/", "precision") == "auto";
   if (auto_precision && in.size() > 1) throw merge_error("files of a --precision auto run cannot be merged");
   std::vector<double> omega(W, 0); // from the inputs; gaps from the job file's grid
-  const bool info_has_grid = info.shape("/omega_star").at(0) == static_cast<size_t>(info.read_int_attr("/", "frequencies"));
+  const bool info_has_grid =
+      info.shape("/omega_star").at(0) == static_cast<size_t>(info.read_int_attr("/", "frequencies"));
   for (const Segment& s : segs) {
     if (s.source < 0 && !info_has_grid) throw merge_error("no grid for the columns no input holds");
     const std::vector<double> v =
-        s.source >= 0 ? in[s.source].file->read_slab<double>("/omega_star", 0, s.columns.width())
+        s.source >= 0 ? in[s.source].file->read_slab<double>("/omega_star", in[s.source].at(0, s.columns.first),
+                                                             s.columns.width())
                       : info.read_slab<double>("/omega_star", s.columns.first, s.columns.width());
     std::copy(v.begin(), v.end(), omega.begin() + (s.columns.first - F));
   }
@@ -406,8 +449,9 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<st
   MergeResult res;
   res.lanes = rows * W;
   H5Writer w(out);
-  w.copy_attrs(info, "/", {"schema", "complete", "columns_first", "columns_last", "lanes_done", "modes_propagated", "slice_first",
-                         "slice_last"});
+  w.copy_attrs(info, "/",
+               {"schema", "complete", "columns_first", "columns_last", "lanes_done", "modes_propagated", "slice_first",
+                "slice_last"});
   if (info.has("/lanes/chain_values")) // read and written, not copied: a sweep file's copy is a dimension scale
     write_field(w, "/lanes/chain_values", info.read_vector<double>("/lanes/chain_values"));
   if (info.has("/modes_auto")) w.copy_object(info, "/modes_auto");
@@ -415,18 +459,23 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<st
   for (int64_t r = 0; r < rows; ++r) w.write_slab<double>("/omega_star", r * W, std::span<const double>(omega));
   res.impacts = merge_impacts(w, in, segs, rows, W, opt.compress);
   for (const LaneField& f : kStatusFields) merge_any(w, f, in, segs, rows, W, F);
-  for (const Segment& s : segs)
-    if (s.source >= 0)
-      for (int32_t st : in[s.source].file->read_vector<int32_t>("/lane_status")) res.failed += st != kLaneOk && st != kLaneNotRun;
+  for (int64_t r = 0; r < rows; ++r)
+    for (const Segment& s : segs)
+      if (s.source >= 0)
+        for (int32_t st : in[s.source].file->read_slab<int32_t>("/lane_status", in[s.source].at(r, s.columns.first),
+                                                                s.columns.width()))
+          res.failed += st != kLaneOk && st != kLaneNotRun;
   if (analyzed) {
     for (const LaneField& f : kAnalysisFields) merge_any(w, f, in, segs, rows, W, F);
     merge_labels_and_bands(w, in, segs, rows, W, omega, F, res);
     if (K > 1) {
       for (const LaneField& f : kStartsFields) merge_any(w, f, in, segs, f.axis == Axis::Lane ? rows : chains, W, F);
-      for (const Segment& s : segs)
-        if (s.source >= 0)
-          for (int32_t a : in[s.source].file->read_vector<int32_t>("/starts/attractor_count"))
-            res.groups_multi += a > 1;
+      for (int64_t c = 0; c < chains; ++c)
+        for (const Segment& s : segs)
+          if (s.source >= 0)
+            for (int32_t a : in[s.source].file->read_slab<int32_t>(
+                     "/starts/attractor_count", in[s.source].at(c, s.columns.first), s.columns.width()))
+              res.groups_multi += a > 1;
       res.groups = chains * W;
     }
   }

@@ -19,8 +19,8 @@ struct SweepRunInfo {
   std::string device;       ///< the GPU's name (--backend cuda)
   std::string chain_key;    ///< --chain key ("" without --chain)
   std::vector<double> chain_values;
-  std::string identity;                      ///< job_identity: every input that decides the results
-  std::optional<ModeSelection> modes_auto;   ///< evidence of --modes auto
+  std::string identity;                    ///< job_identity: every input that decides the results
+  std::optional<ModeSelection> modes_auto; ///< evidence of --modes auto
 };
 
 /// Everything that decides a job's results as text ("key = value" lines, the grid as a hash); two runs with
@@ -50,19 +50,28 @@ struct MergeOptions {
   std::vector<std::pair<std::string, std::string>> provenance; ///< attributes of /provenance
 };
 
+/// An input of a merge: a part or sweep file, all its columns or (a stopped run's file) the finished ranges given.
+struct MergeInput {
+  std::string path;
+  std::vector<ColumnRange> ranges;
+};
+
+/// The maximal column ranges of a sweep file in which every lane ran (lane_status other than 4).
+std::vector<ColumnRange> finished_columns(const H5Reader& f);
+
 /// What a merge wrote, for the run's console summary.
 struct MergeResult {
   int64_t lanes = 0, lanes_done = 0, impacts = 0;
-  int64_t failed = 0;                ///< lanes that ran and stopped early (lane_status other than 0 and 4)
-  std::vector<Band> bands;           ///< analyzed: the bands of chain value 0, start 0
-  int64_t class_lanes[8] = {};       ///< analyzed: lanes per label_code, every row
+  int64_t failed = 0;                   ///< lanes that ran and stopped early (lane_status other than 0 and 4)
+  std::vector<Band> bands;              ///< analyzed: the bands of chain value 0, start 0
+  int64_t class_lanes[8] = {};          ///< analyzed: lanes per label_code, every row
   int64_t groups = 0, groups_multi = 0; ///< starts > 1, analyzed: frequencies (x chain values), with > 1 attractor
   bool complete = false;
 };
 
 /// Joins part or sweep files of one run (same identity, non-overlapping columns) into the sweep file `out`, with the
 /// run description of `info_path`; writes it atomically.
-MergeResult merge_sweep_files(const std::string& info_path, const std::vector<std::string>& inputs, const std::string& out,
-                          const MergeOptions& opt);
+MergeResult merge_sweep_files(const std::string& info_path, const std::vector<MergeInput>& inputs,
+                              const std::string& out, const MergeOptions& opt);
 
 } // namespace vs

@@ -1,6 +1,7 @@
 #include "io/sweep_parts.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 namespace vs {
 
@@ -18,9 +19,41 @@ bool parse_part_name(const std::string& name, ColumnRange& c) {
 
 } // namespace
 
+namespace {
+
+constexpr const char* kPrior = "prior.h5"; // a stopped run's output, resumed from after its parts were deleted
+
+// Whether --resume must continue from `out` itself: no parts directory, and out a stopped run's file of this job.
+bool resume_from_output(const std::string& out, const SweepJob& job, const std::string& identity, bool resume) {
+  std::error_code ec;
+  if (!resume || std::filesystem::exists(parts_dir_of(out), ec) || !std::filesystem::exists(out, ec)) return false;
+  const H5Reader f(out);
+  if (!f.has_attr("/", "schema") || f.read_string_attr("/", "schema") != "vibrosweep-sweep-1" ||
+      !f.has_attr("/", "identity"))
+    throw IoError("--resume: " + out + " is not a sweep file of this version of vibrosweep; nothing to resume");
+  if (f.read_int_attr("/", "complete") == 1) throw IoError("--resume: " + out + " is complete; nothing to resume");
+  if (f.read_string_attr("/", "identity") != identity)
+    throw IoError("--resume: this command differs from the run that wrote " + out + " (its identity attribute)");
+  if (sweep_file_columns(f) != job.slice) throw IoError("--resume: " + out + " holds other --lanes");
+  if (!job.continuation.empty())
+    throw IoError("--resume: " + out + " holds no end states to continue a --continuation from; rerun it");
+  return true;
+}
+
+} // namespace
+
 SweepPartsDir::SweepPartsDir(const std::string& out, const SweepJob& job, const SweepRunInfo& info, bool resume)
-    : dir_(out, info.identity, "vibrosweep-sweep-job-1", resume), identity_(info.identity), job_(job) {
-  if (resume) {
+    : SweepPartsDir(out, job, info, resume, resume_from_output(out, job, info.identity, resume)) {}
+
+SweepPartsDir::SweepPartsDir(const std::string& out, const SweepJob& job, const SweepRunInfo& info, bool resume,
+                             bool from_output)
+    : dir_(out, info.identity, "vibrosweep-sweep-job-1", resume && !from_output), identity_(info.identity), job_(job) {
+  if (from_output) { // the stopped run's file becomes the first input of the parts
+    write_sweep_info(dir_.job_file(), job, info);
+    std::error_code ec;
+    std::filesystem::rename(out, dir_.file(kPrior), ec);
+    if (ec) throw IoError(out + ": cannot move into " + dir_.path() + " (" + ec.message() + ")");
+  } else if (resume) {
     const H5Reader f(dir_.job_file());
     if (f.read_int_attr("/", "slice_first") != job.slice.first || f.read_int_attr("/", "slice_last") != job.slice.last)
       throw IoError("--resume: the run in " + dir_.path() + " computes other --lanes");
@@ -32,17 +65,31 @@ SweepPartsDir::SweepPartsDir(const std::string& out, const SweepJob& job, const 
 
 void SweepPartsDir::scan() {
   parts_.clear();
+  prior_.clear();
   ColumnRange c;
   for (const std::string& name : dir_.finished_files())
-    if (parse_part_name(name, c)) parts_.push_back(c);
+    if (parse_part_name(name, c)) {
+      try { // a part damaged after it was written (a disk fault, a hand edit) is computed again
+        const H5Reader f(dir_.file(name));
+        if (f.read_string_attr("/", "identity") != identity_) throw IoError(f.path() + ": made by another run");
+        parts_.push_back(c);
+      } catch (const IoError& e) {
+        std::fprintf(stderr, "vibrosweep: warning: %s; its lanes are computed again\n", e.what());
+        std::error_code ec;
+        std::filesystem::remove(dir_.file(name), ec);
+      }
+    } else if (name == kPrior)
+      prior_ = finished_columns(H5Reader(dir_.file(kPrior)));
+}
+
+std::vector<ColumnRange> SweepPartsDir::finished() const {
+  std::vector<ColumnRange> all = parts_;
+  all.insert(all.end(), prior_.begin(), prior_.end());
+  return all;
 }
 
 std::string part_file(const std::string& dir, const ColumnRange& c) {
   return dir + "/cols-" + std::to_string(c.first) + "-" + std::to_string(c.last) + ".h5";
-}
-
-std::vector<ColumnRange> SweepPartsDir::finished() const {
-  return parts_;
 }
 
 void SweepPartsDir::put(const PartResult& part) {
@@ -59,8 +106,9 @@ std::vector<LaneStart> SweepPartsDir::carry(int64_t boundary, bool ascending) co
 
 MergeResult SweepPartsDir::merge_into(const std::string& out, const MergeOptions& opt) {
   scan();
-  std::vector<std::string> inputs;
-  for (const ColumnRange& c : parts_) inputs.push_back(part_file(dir_.path(), c));
+  std::vector<MergeInput> inputs;
+  for (const ColumnRange& c : parts_) inputs.push_back({part_file(dir_.path(), c), {}});
+  if (!prior_.empty()) inputs.push_back({dir_.file(kPrior), prior_});
   return merge_sweep_files(dir_.job_file(), inputs, out, opt);
 }
 

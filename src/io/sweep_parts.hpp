@@ -14,9 +14,8 @@ namespace vs {
 /// OUT.parts/ for an output path: creates or reopens it, locks it, and keeps finished parts there.
 class SweepPartsDir : public PartStore {
 public:
-  /// The directory of `out`'s run. Fresh (resume = false): refuses an existing directory (an interrupted run that
-  /// --resume would continue). Resume: requires the directory, or a complete = 0 OUT, and a job file whose identity
-  /// equals `identity`. Either way it takes the directory's lock (refused while another run holds it).
+  /// The directory of `out`'s run (RunDir). Resume without a directory but with a stopped run's OUT (complete = 0, the
+  /// same identity): OUT moves into a new directory as its first input, and only its lanes not run are computed.
   SweepPartsDir(const std::string& out, const SweepJob& job, const SweepRunInfo& info, bool resume);
 
   std::vector<ColumnRange> finished() const override;
@@ -33,12 +32,13 @@ public:
   const std::string& path() const { return dir_.path(); }
 
 private:
+  SweepPartsDir(const std::string& out, const SweepJob& job, const SweepRunInfo& info, bool resume, bool from_output);
   void scan(); ///< lists the finished parts on disk, removing the temporaries of killed writers
 
   RunDir dir_;
   std::string identity_;
   const SweepJob& job_;
-  std::vector<ColumnRange> parts_;
+  std::vector<ColumnRange> parts_, prior_; ///< the part files; the finished ranges of a stopped run's OUT
 };
 
 /// Writes parts into a parts directory another process holds (an MPI worker; rank 0 owns the lock and the merge).
@@ -57,6 +57,5 @@ private:
 
 /// The path of a part's file in a parts directory.
 std::string part_file(const std::string& dir, const ColumnRange& c);
-
 
 } // namespace vs

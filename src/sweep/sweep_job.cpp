@@ -93,8 +93,8 @@ PartResult run_continuation_part(const SweepJob& job, const ColumnRange& columns
                                            stop, report, first.empty() ? nullptr : &first);
   const int64_t steps = res.lanes_done / R;
   PartResult part;
-  part.columns = ascending ? ColumnRange{columns.first, columns.first + steps}
-                           : ColumnRange{columns.last - steps, columns.last};
+  part.columns =
+      ascending ? ColumnRange{columns.first, columns.first + steps} : ColumnRange{columns.last - steps, columns.last};
   std::vector<int64_t> keep;
   for (int64_t r = 0; r < R; ++r)
     for (int64_t j = part.columns.first - columns.first; j < part.columns.last - columns.first; ++j)
@@ -139,15 +139,15 @@ PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::
     if (progress) progress(done);
   };
   PartResult part;
-  SweepResult res = job.auto_precision
-                        ? run_sweep_auto_precision(job.model, kernel_lanes, job.spec, job.precision_cfg, stop, report,
-                                                   job.starts > 1 ? &kernel_starts : nullptr, part.precision)
-                        : run_sweep(job.model, kernel_lanes, job.spec, stop, report,
-                                    job.starts > 1 ? &kernel_starts : nullptr);
+  SweepResult res =
+      job.auto_precision
+          ? run_sweep_auto_precision(job.model, kernel_lanes, job.spec, job.precision_cfg, stop, report,
+                                     job.starts > 1 ? &kernel_starts : nullptr, part.precision)
+          : run_sweep(job.model, kernel_lanes, job.spec, stop, report, job.starts > 1 ? &kernel_starts : nullptr);
   const int64_t cols = res.complete ? w : res.lanes_done / R;
   if (job.auto_precision && !res.complete) return PartResult{{columns.first, columns.first}, {}, {}, {}, {}, {}};
   part.columns = {columns.first, columns.first + cols};
-  std::vector<int64_t> to_kernel(cols * R);                                   // row-major index -> kernel index
+  std::vector<int64_t> to_kernel(cols * R); // row-major index -> kernel index
   for (int64_t j = 0; j < cols; ++j)
     for (int64_t r = 0; r < R; ++r) to_kernel[r * cols + j] = j * R + r;
   if (cols < w) { // drop the unfinished lanes

@@ -33,8 +33,8 @@ struct SweepJob {
   int starts = 1;                   ///< initial conditions per frequency (rest, then seeded random states)
   uint64_t seed = 1;
   double spread = 3;
-  SweepSpec spec;           ///< kernel settings (with analysis_kernel applied when analyze), precision, target
-  bool analyze = false;     ///< classify every lane (and group the starts of each frequency into attractors)
+  SweepSpec spec;       ///< kernel settings (with analysis_kernel applied when analyze), precision, target
+  bool analyze = false; ///< classify every lane (and group the starts of each frequency into attractors)
   AnalysisConfig analysis;
   std::string continuation; ///< "", "up" or "down": each frequency of a chain starts from the previous one's end
   bool auto_precision = false;
@@ -43,7 +43,7 @@ struct SweepJob {
   int64_t part_lanes = 0; ///< lanes per part (0: from the memory of the per-lane buffers); no effect on results
 
   int64_t rows() const { return static_cast<int64_t>(chain_params.size()) * starts; } ///< lanes per column
-  int64_t columns() const { return static_cast<int64_t>(grid.size()); }              ///< frequencies in the grid
+  int64_t columns() const { return static_cast<int64_t>(grid.size()); }               ///< frequencies in the grid
 };
 
 /// The results of one part: lane (r, j) of its columns at index r * width + j (row-major, as in the sweep file).
@@ -83,11 +83,11 @@ PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::
 
 /// How a job run ended.
 struct JobOutcome {
-  bool complete = false;    ///< every column of the slice is in the store
-  int64_t lanes_done = 0;   ///< lanes of the slice in the store (finished before or now)
-  int64_t lanes_run = 0;    ///< lanes computed by this call
+  bool complete = false;  ///< every column of the slice is in the store
+  int64_t lanes_done = 0; ///< lanes of the slice in the store (finished before or now)
+  int64_t lanes_run = 0;  ///< lanes computed by this call
   double seconds = 0;
-  double busy_seconds = 0;  ///< time spent computing parts (the rest: waiting, writing progress)
+  double busy_seconds = 0; ///< time spent computing parts (the rest: waiting, writing progress)
 };
 
 /// Hands out the parts a process computes: all of them in order, or (MPI) those a coordinating rank deals to it.

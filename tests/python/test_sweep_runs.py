@@ -169,6 +169,57 @@ def test_resume_refuses_what_it_cannot_continue(tmp, ref):
     assert r.returncode == 2 and "nothing to resume" in r.stderr, r.stderr
 
 
+def test_resume_from_a_stopped_runs_file_when_its_parts_are_gone(tmp, ref):
+    import shutil
+    out = os.path.join(tmp, "stopped.h5")
+    p = subprocess.Popen([CLI] + JOB + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate()
+    if p.returncode == 0:
+        print("  SIGTERM came after the end")
+        return
+    assert p.returncode == 128 + signal.SIGTERM, err
+    shutil.rmtree(out + ".parts")
+    changed = JOB[:]
+    changed[changed.index("--record") + 1] = "21"
+    before = digest([out])
+    r = run(changed + ["--out", out, "--resume"])
+    assert r.returncode == 2 and "differs" in r.stderr, r.stderr
+    assert digest([out]) == before
+    r = run(JOB + ["--out", out, "--resume"])
+    assert r.returncode == 0, r.stderr
+    same(out, ref)
+
+
+def test_damaged_files_in_the_parts_directory(tmp, ref):
+    out = os.path.join(tmp, "damaged.h5")
+    p = subprocess.Popen([CLI] + JOB + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    p.kill()
+    p.wait()
+    parts = sorted(f for f in os.listdir(out + ".parts") if f.startswith("cols-"))
+    if not parts:
+        print("  no part finished before the kill")
+        return
+    with open(os.path.join(out + ".parts", parts[0]), "r+b") as f:  # a part truncated behind the program's back
+        f.truncate(100)
+    r = run(JOB + ["--out", out, "--resume"])
+    assert r.returncode == 0, r.stderr
+    assert parts[0] in r.stderr and "computed again" in r.stderr, r.stderr
+    same(out, ref)
+    p = subprocess.Popen([CLI] + JOB + ["--out", out + "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(0.5)
+    p.kill()
+    p.wait()
+    with open(out + "2.parts/job.h5", "r+b") as f:  # the run's description damaged: refused, nothing changed
+        f.truncate(50)
+    before = digest(tree(out + "2.parts"))
+    r = run(JOB + ["--out", out + "2", "--resume"])
+    assert r.returncode == 2 and "job.h5" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert digest(tree(out + "2.parts")) == before
+
+
 def test_a_snapshot_of_a_run_in_progress(tmp, ref):
     out = os.path.join(tmp, "snap.h5")
     p = subprocess.Popen([CLI] + JOB + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
