@@ -5,6 +5,8 @@
 #include "model/param_input.hpp"
 #include "model/params.hpp"
 
+#include "support/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -19,33 +21,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory per test, removed afterwards.
-class TempDir : public ::testing::Test {
-protected:
-  void SetUp() override {
-    std::string tmpl = (fs::temp_directory_path() / "vs-h5-XXXXXX").string();
-    ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+using test::io_error;
+using test::TempDir;
 
 using H5File = TempDir;
 using H5Modal = TempDir;
-
-// Runs f, which must throw IoError, and returns its message.
-template <class F> std::string io_error(F&& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no IoError thrown";
-  return "";
-}
 
 TEST_F(H5File, RoundTripsEveryTypeAndAttribute) {
   const std::string path = file("all.h5");

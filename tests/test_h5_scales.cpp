@@ -12,6 +12,8 @@
 #include "model/params.hpp"
 #include "sweep/sweep.hpp"
 
+#include "support/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
@@ -28,33 +30,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory per test, removed afterwards.
-class TempDir : public ::testing::Test {
-protected:
-  void SetUp() override {
-    std::string tmpl = (fs::temp_directory_path() / "vs-scales-XXXXXX").string();
-    ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+using test::io_error;
+using test::TempDir;
 
 using H5Scales = TempDir;
 using SweepScalesTest = TempDir;
-
-// Runs f, which must throw IoError, and returns its message.
-template <class F> std::string io_error(F&& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no IoError thrown";
-  return "";
-}
 
 // Read-only DS queries on a committed file through the HDF5 C API.
 class Scales {
@@ -255,8 +235,8 @@ struct SweepFile {
       for (const char* name : {"/period", "/impacts_per_cycle", "/label_code", "/bifurcation_flag", "/grazing_flag"})
         w.write_vector(name, i32(lanes));
       w.write_strings("/label", std::vector<std::string>(lanes, "P-1, 1 impact"));
-      for (const char* name : {"/lyapunov_max", "/lyapunov_err", "/lyapunov_benettin", "/floquet_max", "/floquet_arg",
-                               "/graze_approach"})
+      for (const char* name :
+           {"/lyapunov_max", "/lyapunov_err", "/lyapunov_benettin", "/floquet_max", "/floquet_arg", "/graze_approach"})
         w.write_vector(name, d(lanes));
       w.write_vector("/bands/omega_lo", d(bands));
       w.write_vector("/bands/omega_hi", d(bands));
@@ -295,10 +275,10 @@ struct SweepFile {
 };
 
 // The root's per-lane datasets of a full SweepFile.
-const char* const kRootPerLane[] = {"/lane_status",     "/switches",         "/period",          "/impacts_per_cycle",
-                                    "/label_code",      "/label",            "/lyapunov_max",    "/lyapunov_err",
-                                    "/lyapunov_benettin", "/floquet_max",    "/floquet_arg",     "/bifurcation_flag",
-                                    "/graze_approach",  "/grazing_flag",     "/precision_used"};
+const char* const kRootPerLane[] = {"/lane_status",       "/switches",     "/period",        "/impacts_per_cycle",
+                                    "/label_code",        "/label",        "/lyapunov_max",  "/lyapunov_err",
+                                    "/lyapunov_benettin", "/floquet_max",  "/floquet_arg",   "/bifurcation_flag",
+                                    "/graze_approach",    "/grazing_flag", "/precision_used"};
 
 // Checks the group datasets that do not depend on rows.
 void expect_groups(const Scales& s, const std::string& path) {
@@ -336,7 +316,8 @@ TEST_F(SweepScalesTest, OneRowUsesOmegaStarAsTheLaneCoordinate) {
   for (const char* name : {"/lanes/chain_index", "/lanes/start_index", "/lanes/frequency_index"})
     EXPECT_TRUE(s.attached(name, "/omega_star", 0)) << name;
   expect_groups(s, path);
-  for (const char* name : {"/precision_auto/sample_lane", "/precision_auto/sample_error", "/precision_auto/block_float"})
+  for (const char* name :
+       {"/precision_auto/sample_lane", "/precision_auto/sample_error", "/precision_auto/block_float"})
     EXPECT_TRUE(s.attached(name, "/precision_auto/block", 0)) << name;
   EXPECT_EQ(s.shape("/impacts/impact"), std::vector<std::size_t>{7}); // the lengths of their datasets
   EXPECT_EQ(s.shape("/bands/band"), std::vector<std::size_t>{2});

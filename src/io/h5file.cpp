@@ -160,6 +160,25 @@ void write_attr(const std::string& file, const std::string& object, hid_t obj, c
     throw fail_hdf5(file, object, "cannot write " + what);
 }
 
+// The creation properties of a 1-D dataset of `count` values: chunked, shuffled and deflated as `layout` says, and
+// filled with *fill (of memory type `type`) where nothing is written.
+Hid creation_plist(const std::string& file, const std::string& obj, const Chunking& layout, std::size_t count,
+                   hid_t type = -1, const void* fill = nullptr) {
+  if (layout.deflate < 0 || layout.deflate > 9)
+    throw fail(file, obj, "deflate level " + std::to_string(layout.deflate) + " is not in 0..9");
+  Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!dcpl.ok() ||
+      (fill != nullptr && (H5Pset_fill_value(dcpl, type, fill) < 0 || H5Pset_fill_time(dcpl, H5D_FILL_TIME_IFSET) < 0)))
+    throw fail_hdf5(file, obj, "cannot describe the dataset");
+  if (layout.chunk > 0 && count > 0) {
+    const hsize_t chunk = std::min<hsize_t>(layout.chunk, count);
+    if (H5Pset_chunk(dcpl, 1, &chunk) < 0 || (layout.deflate > 0 && layout.shuffle && H5Pset_shuffle(dcpl) < 0) ||
+        (layout.deflate > 0 && H5Pset_deflate(dcpl, layout.deflate) < 0))
+      throw fail_hdf5(file, obj, "cannot set chunking");
+  }
+  return dcpl;
+}
+
 } // namespace
 
 void check_writable(const std::string& path) {
@@ -209,18 +228,10 @@ void H5Writer::write_array(const std::string& name, std::span<const T> v, std::s
   for (const std::size_t d : dims) count *= d;
   if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
   if (v.size() != count) throw fail(path_, obj, std::to_string(v.size()) + " values for shape " + shape_text(dims));
-  if (layout.deflate < 0 || layout.deflate > 9)
-    throw fail(path_, obj, "deflate level " + std::to_string(layout.deflate) + " is not in 0..9");
   const std::vector<hsize_t> hdims(dims.begin(), dims.end());
   Hid space(H5Screate_simple(static_cast<int>(hdims.size()), hdims.data(), nullptr), H5Sclose);
-  Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!space.ok() || !dcpl.ok()) throw fail_hdf5(path_, obj, "cannot describe the dataset");
-  if (layout.chunk > 0 && count > 0) {
-    const hsize_t chunk = std::min<hsize_t>(layout.chunk, count);
-    if (H5Pset_chunk(dcpl, 1, &chunk) < 0 || (layout.deflate > 0 && layout.shuffle && H5Pset_shuffle(dcpl) < 0) ||
-        (layout.deflate > 0 && H5Pset_deflate(dcpl, layout.deflate) < 0))
-      throw fail_hdf5(path_, obj, "cannot set chunking");
-  }
+  if (!space.ok()) throw fail_hdf5(path_, obj, "cannot describe the dataset");
+  const Hid dcpl = creation_plist(path_, obj, hdims.size() == 1 ? layout : Chunking{}, count);
   const Hid lcpl = intermediate_groups();
   Hid dset(H5Dcreate2(file(), obj.c_str(), H5Type<T>::stored(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
   if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
@@ -288,20 +299,10 @@ template <H5Scalar T>
 void H5Writer::create_vector(const std::string& name, std::size_t length, const Chunking& layout, T fill) {
   const std::string obj = absolute(name);
   if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
-  if (layout.deflate < 0 || layout.deflate > 9)
-    throw fail(path_, obj, "deflate level " + std::to_string(layout.deflate) + " is not in 0..9");
   const hsize_t n = length;
   Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!space.ok() || !dcpl.ok() || H5Pset_fill_value(dcpl, H5Type<T>::memory(), &fill) < 0 ||
-      H5Pset_fill_time(dcpl, H5D_FILL_TIME_IFSET) < 0)
-    throw fail_hdf5(path_, obj, "cannot describe the dataset");
-  if (layout.chunk > 0 && length > 0) {
-    const hsize_t chunk = std::min<hsize_t>(layout.chunk, n);
-    if (H5Pset_chunk(dcpl, 1, &chunk) < 0 || (layout.deflate > 0 && layout.shuffle && H5Pset_shuffle(dcpl) < 0) ||
-        (layout.deflate > 0 && H5Pset_deflate(dcpl, layout.deflate) < 0))
-      throw fail_hdf5(path_, obj, "cannot set chunking");
-  }
+  if (!space.ok()) throw fail_hdf5(path_, obj, "cannot describe the dataset");
+  const Hid dcpl = creation_plist(path_, obj, layout, length, H5Type<T>::memory(), &fill);
   const Hid lcpl = intermediate_groups();
   Hid dset(H5Dcreate2(file(), obj.c_str(), H5Type<T>::stored(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
   if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
@@ -375,10 +376,8 @@ void H5Writer::create_matrix(const std::string& name, std::size_t rows, std::siz
   if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
   const hsize_t dims[2] = {rows, cols};
   Hid space(H5Screate_simple(2, dims, nullptr), H5Sclose);
-  Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!space.ok() || !dcpl.ok() || H5Pset_fill_value(dcpl, H5Type<T>::memory(), &fill) < 0 ||
-      H5Pset_fill_time(dcpl, H5D_FILL_TIME_IFSET) < 0)
-    throw fail_hdf5(path_, obj, "cannot describe the dataset");
+  if (!space.ok()) throw fail_hdf5(path_, obj, "cannot describe the dataset");
+  const Hid dcpl = creation_plist(path_, obj, {}, rows * cols, H5Type<T>::memory(), &fill);
   const Hid lcpl = intermediate_groups();
   Hid dset(H5Dcreate2(file(), obj.c_str(), H5Type<T>::stored(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
   if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");

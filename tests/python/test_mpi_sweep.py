@@ -14,7 +14,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from test_sweep_runs import CLI, h5same  # noqa: E402
+from test_sweep_runs import CLI, h5same, run_checks  # noqa: E402
 
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
 JOB = ["sweep", "--preset", "paper2007", "--set", "contact.k=3.99e7", "--set", "damping.xi1=0.05", "--omega",
@@ -32,7 +32,6 @@ def same(a, b):
 
 
 def main():
-    passed = failed = 0
     with tempfile.TemporaryDirectory() as tmp:
         ref = os.path.join(tmp, "serial.h5")
         r = subprocess.run([CLI] + JOB + ["--out", ref], capture_output=True, text=True)
@@ -72,16 +71,7 @@ def main():
                 assert r.returncode == 0, r.stderr
             same(out, ref)
         checks.append(("a killed MPI run resumed equals the serial run", killed_and_resumed))
-        for name, fn in checks:
-            try:
-                fn()
-                print(f"PASS {name}")
-                passed += 1
-            except AssertionError as e:
-                print(f"FAIL {name}: {e}")
-                failed += 1
-    print(f"{passed} passed, {failed} failed")
-    sys.exit(1 if failed else 0)
+        run_checks(checks)
 
 
 if __name__ == "__main__":

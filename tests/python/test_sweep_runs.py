@@ -272,24 +272,30 @@ def test_a_map_killed_or_stopped_within_a_row_and_resumed_equals_the_uninterrupt
         same(out, ref)
 
 
-def main():
-    tests = [(k, v) for k, v in globals().items() if k.startswith("test_")]
+def run_checks(checks):
+    """Runs (name, function) pairs, printing PASS/FAIL each and the count line; exits 1 if any failed."""
     passed = failed = 0
-    with tempfile.TemporaryDirectory() as tmp:
-        ref = reference(tmp)
-        for name, fn in tests:
-            args = {"tmp": tmp}
-            if "ref" in fn.__code__.co_varnames[:fn.__code__.co_argcount]:
-                args["ref"] = ref
-            try:
-                fn(**args)
-                print(f"PASS {name}")
-                passed += 1
-            except AssertionError as e:
-                print(f"FAIL {name}: {e}")
-                failed += 1
+    for name, fn in checks:
+        try:
+            fn()
+            print(f"PASS {name}")
+            passed += 1
+        except AssertionError as e:
+            print(f"FAIL {name}: {e}")
+            failed += 1
     print(f"{passed} passed, {failed} failed")
     sys.exit(1 if failed else 0)
+
+
+def main():
+    tests = [(k, v) for k, v in globals().items() if k.startswith("test_")]
+    with tempfile.TemporaryDirectory() as tmp:
+        ref = reference(tmp)
+
+        def bound(fn):
+            wants_ref = "ref" in fn.__code__.co_varnames[:fn.__code__.co_argcount]
+            return (lambda: fn(tmp, ref)) if wants_ref else (lambda: fn(tmp))
+        run_checks([(name, bound(fn)) for name, fn in tests])
 
 
 if __name__ == "__main__":
