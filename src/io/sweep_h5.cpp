@@ -8,6 +8,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <memory>
 
 namespace vs {
@@ -274,6 +275,9 @@ struct Segment {
   int source = -1;
 };
 
+// The frequencies of a segment's columns.
+using SegmentOmega = std::function<std::vector<double>(const Segment&)>;
+
 // Copies a per-lane (or per-group) field from the inputs into the output, row by row, gaps filled.
 template <H5Scalar T>
 void merge_field(H5Writer& w, const LaneField& f, const std::vector<Input>& in, const std::vector<Segment>& segs,
@@ -338,7 +342,7 @@ int64_t merge_impacts(H5Writer& w, const std::vector<Input>& in, const std::vect
 
 // Labels of every lane from its class, and the bands of row 0 (chain value 0, start 0) in column order.
 void merge_labels_and_bands(H5Writer& w, const std::vector<Input>& in, const std::vector<Segment>& segs, int64_t rows,
-                            int64_t W, const std::vector<double>& omega, int64_t F, MergeResult& res) {
+                            int64_t W, const SegmentOmega& omega, int64_t F, MergeResult& res) {
   w.create_strings("/label", static_cast<size_t>(rows * W));
   std::vector<Band>& bands = res.bands;
   for (int64_t r = 0; r < rows; ++r)
@@ -352,12 +356,13 @@ void merge_labels_and_bands(H5Writer& w, const std::vector<Input>& in, const std
         period = f.read_slab<int32_t>("/period", from, width);
         q = f.read_slab<int32_t>("/impacts_per_cycle", from, width);
       }
+      const std::vector<double> segment_omega = r == 0 ? omega(s) : std::vector<double>{};
       std::vector<std::string> labels;
       for (int64_t j = 0; j < width; ++j) {
         LaneAnalysis a;
         a.label_code = code[j], a.period = period[j], a.impacts_per_cycle = q[j];
         a.label = label_text(a.label_code, a.period, a.impacts_per_cycle);
-        if (r == 0) add_to_bands(bands, omega[s.columns.first - F + j], a);
+        if (r == 0) add_to_bands(bands, segment_omega[j], a);
         if (a.label_code >= 0 && a.label_code < 8) ++res.class_lanes[a.label_code];
         labels.push_back(std::move(a.label));
       }
@@ -434,17 +439,16 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
   const bool analyzed = info.has_attr("/", "analysis_pmax");
   const bool auto_precision = info.read_string_attr("/", "precision") == "auto";
   if (auto_precision && in.size() > 1) throw merge_error("files of a --precision auto run cannot be merged");
-  std::vector<double> omega(W, 0); // from the inputs; gaps from the job file's grid
   const bool info_has_grid =
       info.shape("/omega_star").at(0) == static_cast<size_t>(info.read_int_attr("/", "frequencies"));
-  for (const Segment& s : segs) {
+  for (const Segment& s : segs)
     if (s.source < 0 && !info_has_grid) throw merge_error("no grid for the columns no input holds");
-    const std::vector<double> v =
-        s.source >= 0 ? in[s.source].file->read_slab<double>("/omega_star", in[s.source].at(0, s.columns.first),
-                                                             s.columns.width())
-                      : info.read_slab<double>("/omega_star", s.columns.first, s.columns.width());
-    std::copy(v.begin(), v.end(), omega.begin() + (s.columns.first - F));
-  }
+  // A segment's frequencies: from its input, for a gap from the job file's grid (read per segment: no per-lane vector).
+  const SegmentOmega omega = [&](const Segment& s) {
+    return s.source >= 0 ? in[s.source].file->read_slab<double>("/omega_star", in[s.source].at(0, s.columns.first),
+                                                                s.columns.width())
+                         : info.read_slab<double>("/omega_star", s.columns.first, s.columns.width());
+  };
 
   MergeResult res;
   res.lanes = rows * W;
@@ -456,7 +460,11 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
     write_field(w, "/lanes/chain_values", info.read_vector<double>("/lanes/chain_values"));
   if (info.has("/modes_auto")) w.copy_object(info, "/modes_auto");
   w.create_vector<double>("/omega_star", static_cast<size_t>(rows * W)); // per lane: each row repeats the grid
-  for (int64_t r = 0; r < rows; ++r) w.write_slab<double>("/omega_star", r * W, std::span<const double>(omega));
+  for (const Segment& s : segs) {
+    const std::vector<double> v = omega(s);
+    for (int64_t r = 0; r < rows; ++r)
+      w.write_slab<double>("/omega_star", r * W + (s.columns.first - F), std::span<const double>(v));
+  }
   res.impacts = merge_impacts(w, in, segs, rows, W, opt.compress);
   for (const LaneField& f : kStatusFields) merge_any(w, f, in, segs, rows, W, F);
   for (int64_t r = 0; r < rows; ++r)
