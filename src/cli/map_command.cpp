@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 namespace vs::cli {
 
@@ -97,8 +98,6 @@ Command add_map_command(CLI::App& app) {
   sub->add_flag("--quiet", opt->quiet, "no progress bar");
   sub->add_flag("--resume", opt->resume, "continue the interrupted map that was writing --out (OUT.parts)");
   return {sub, [opt]() {
-            if (world().size > 1)
-              throw UsageError("map: runs under mpirun are not supported yet (sweep is); run map as one process");
             const Params p = opt->params.load();
             SweepSpec spec = opt->run.spec();
             const Axis x = parse_axis(opt->x, "--x", "omega");
@@ -139,22 +138,77 @@ Command add_map_command(CLI::App& app) {
               info.identity = job_identity(row_job(0, src.model), base) + axis;
               for (double v : y.values) info.identity += std::to_string(v) + " ";
             }
-            MapPartsDir parts(opt->out, info, opt->resume);
+            // Rows' modes, solved once per row a rank computes (structural keys only).
+            std::vector<std::optional<SweepJob>> jobs(ny);
+            auto job_of = [&](int64_t r) -> const SweepJob& {
+              if (!jobs[r]) jobs[r] = row_job(r, y.structural ? solve_modes(rows[r]).modal() : src.model);
+              return *jobs[r];
+            };
+            const int64_t part_width = part_columns(row_job(0, src.model));
+            if (world().rank != 0) { // an MPI worker: the cells rank 0 deals, into its parts directory
+              if (const int status = share_status(0); status != 0) return status;
+              install_stop_handlers();
+              PartRequester source(1);
+              double busy = 0;
+              while (const std::optional<Ticket> t = source.next_ticket()) {
+                const auto started = std::chrono::steady_clock::now();
+                const PartResult part = run_part(job_of(t->row), t->columns, nullptr, stop_requested(), nullptr);
+                if (part.columns.width() > 0) write_map_part(opt->out, static_cast<int>(t->row), part, info.identity);
+                busy += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+              }
+              gather_on_root(busy);
+              return stop_requested().load() ? 128 + stop_signal() : 0;
+            }
+            std::unique_ptr<MapPartsDir> dir;
+            try {
+              dir = std::make_unique<MapPartsDir>(opt->out, info, opt->resume);
+            } catch (...) {
+              share_status(2);
+              throw;
+            }
+            share_status(0);
+            MapPartsDir& parts = *dir;
+            std::vector<Ticket> plan;
+            int64_t done = 0;
+            for (size_t r = 0; r < ny; ++r) {
+              int64_t missing = 0;
+              for (const ColumnRange& gap : missing_columns({0, static_cast<int64_t>(nx)}, parts.row(r).finished()))
+                for (int64_t a = gap.first; a < gap.last; a += part_width) {
+                  plan.push_back({static_cast<int64_t>(r), {a, std::min(gap.last, a + part_width)}});
+                  missing += plan.back().columns.width();
+                }
+              done += static_cast<int64_t>(nx) - missing;
+            }
             install_stop_handlers();
             ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
             const auto t0 = std::chrono::steady_clock::now();
-            for (size_t r = 0; r < ny && !stop_requested().load(); ++r) {
-              if (missing_columns({0, static_cast<int64_t>(nx)}, parts.row(static_cast<int>(r)).finished()).empty())
-                continue;
-              const SweepJob job = row_job(r, y.structural ? solve_modes(rows[r]).modal() : src.model);
-              run_job(job, parts.row(static_cast<int>(r)), stop_requested(), [&](int64_t d, int64_t, double) {
-                const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                bar.update(static_cast<int64_t>(r * nx) + d, static_cast<int64_t>(nx * ny), s);
+            auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+            PartDealer dealer(plan, 1, false, stop_requested());
+            double busy = 0;
+            while (const std::optional<Ticket> t = dealer.next_ticket()) {
+              const auto started = std::chrono::steady_clock::now();
+              const PartResult part = run_part(job_of(t->row), t->columns, nullptr, stop_requested(), [&](int64_t d) {
+                dealer.poll();
+                bar.update(done + d + dealer.lanes_elsewhere(), static_cast<int64_t>(nx * ny), elapsed());
               });
+              if (part.columns.width() > 0) parts.row(static_cast<int>(t->row)).put(part);
+              busy += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+              done += part.columns.width();
+              bar.update(done + dealer.lanes_elsewhere(), static_cast<int64_t>(nx * ny), elapsed());
+              if (part.columns.width() < t->columns.width()) break;
             }
+            dealer.finish();
+            const std::vector<double> busy_all = gather_on_root(busy);
             bar.finish();
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            if (parts.merge_into(opt->out, provenance(seconds, opt->resume))) {
+            auto prov = provenance(elapsed(), opt->resume);
+            prov.emplace_back("ranks", std::to_string(world().size));
+            std::string busy_text;
+            for (double b : busy_all) {
+              if (!busy_text.empty()) busy_text += ' ';
+              busy_text += std::to_string(b);
+            }
+            prov.emplace_back("rank_busy_seconds", busy_text);
+            if (parts.merge_into(opt->out, prov)) {
               parts.remove();
               return 0;
             }

@@ -73,13 +73,27 @@ std::vector<double> gather_on_root(double value) {
   return all;
 }
 
-PartDealer::PartDealer(std::vector<ColumnRange> plan, int64_t rows, bool keep_on_root, const std::atomic<bool>& stop)
-    : plan_(std::move(plan)), rows_(rows), keep_on_root_(keep_on_root), stop_(stop), workers_left_(g_world.size - 1) {}
+std::vector<Ticket> tickets(const std::vector<ColumnRange>& plan, int64_t row) {
+  std::vector<Ticket> t;
+  for (const ColumnRange& c : plan) t.push_back({row, c});
+  return t;
+}
 
-std::optional<ColumnRange> PartDealer::next() {
+PartDealer::PartDealer(std::vector<Ticket> plan, int64_t lanes_per_column, bool keep_on_root,
+                       const std::atomic<bool>& stop)
+    : plan_(std::move(plan)), lanes_per_column_(lanes_per_column), keep_on_root_(keep_on_root), stop_(stop),
+      workers_left_(g_world.size - 1) {}
+
+std::optional<Ticket> PartDealer::next_ticket() {
   poll();
   if (stop_.load() || at_ == plan_.size()) return std::nullopt;
   return plan_[at_++];
+}
+
+std::optional<ColumnRange> PartDealer::next() {
+  const std::optional<Ticket> t = next_ticket();
+  if (!t) return std::nullopt;
+  return t->columns;
 }
 
 void PartDealer::poll() {
@@ -100,14 +114,14 @@ void PartDealer::answer([[maybe_unused]] bool block) {
     long long finished = 0;
     MPI_Recv(&finished, 1, MPI_LONG_LONG, st.MPI_SOURCE, kTagAsk, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     elsewhere_ += finished;
-    long long range[2] = {-1, -1};
+    long long ticket[3] = {-1, -1, -1};
     if (!keep_on_root_ && !stop_.load() && at_ < plan_.size()) {
-      range[0] = plan_[at_].first, range[1] = plan_[at_].last;
+      ticket[0] = plan_[at_].row, ticket[1] = plan_[at_].columns.first, ticket[2] = plan_[at_].columns.last;
       ++at_;
     } else {
       --workers_left_;
     }
-    MPI_Send(range, 2, MPI_LONG_LONG, st.MPI_SOURCE, kTagPart, MPI_COMM_WORLD);
+    MPI_Send(ticket, 3, MPI_LONG_LONG, st.MPI_SOURCE, kTagPart, MPI_COMM_WORLD);
     if (block) return;
   }
 #endif
@@ -117,18 +131,24 @@ void PartDealer::finish() {
   while (workers_left_ > 0) answer(true);
 }
 
-std::optional<ColumnRange> PartRequester::next() {
+std::optional<Ticket> PartRequester::next_ticket() {
 #ifdef VIBROSWEEP_MPI
-  long long finished = last_width_ * rows_, range[2] = {-1, -1};
+  long long finished = last_width_ * lanes_per_column_, ticket[3] = {-1, -1, -1};
   MPI_Send(&finished, 1, MPI_LONG_LONG, 0, kTagAsk, MPI_COMM_WORLD);
-  MPI_Recv(range, 2, MPI_LONG_LONG, 0, kTagPart, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  if (range[0] < 0) return std::nullopt;
-  last_width_ = range[1] - range[0];
-  return ColumnRange{range[0], range[1]};
+  MPI_Recv(ticket, 3, MPI_LONG_LONG, 0, kTagPart, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  if (ticket[0] < 0) return std::nullopt;
+  last_width_ = ticket[2] - ticket[1];
+  return Ticket{ticket[0], {ticket[1], ticket[2]}};
 #else
-  (void)rows_, (void)last_width_;
+  (void)lanes_per_column_, (void)last_width_;
   return std::nullopt;
 #endif
+}
+
+std::optional<ColumnRange> PartRequester::next() {
+  const std::optional<Ticket> t = next_ticket();
+  if (!t) return std::nullopt;
+  return t->columns;
 }
 
 } // namespace vs::cli

@@ -207,7 +207,7 @@ int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::stri
   int64_t missing = 0;
   for (const ColumnRange& c : plan) missing += c.width() * job.rows();
   const int64_t total = job.slice.width() * job.rows();
-  PartDealer dealer(plan, job.rows(), !job.continuation.empty(), stop_requested());
+  PartDealer dealer(tickets(plan), job.rows(), !job.continuation.empty(), stop_requested());
   const JobOutcome run = run_parts(job, parts, dealer, total, total - missing, stop_requested(), progress);
   dealer.finish();
   const std::vector<double> busy = gather_on_root(run.busy_seconds);

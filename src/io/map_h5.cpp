@@ -36,34 +36,38 @@ std::string part_name(int row, const ColumnRange& c) {
 
 } // namespace
 
+void write_map_part(const std::string& out, int row, const PartResult& p, const std::string& identity) {
+  H5Writer w(parts_dir_of(out) + "/" + part_name(row, p.columns));
+  const int64_t n = p.columns.width();
+  std::vector<int32_t> period(n), q(n), code(n);
+  std::vector<double> lyap(n), fmax(n), imax(n, 0);
+  for (int64_t j = 0; j < n; ++j) {
+    const LaneAnalysis& a = p.analysis[j];
+    period[j] = a.period, q[j] = a.impacts_per_cycle, code[j] = a.label_code;
+    lyap[j] = a.lyapunov, fmax[j] = a.floquet_max;
+    for (int64_t i = p.lanes.offsets[j]; i < p.lanes.offsets[j + 1]; ++i)
+      imax[j] = std::max(imax[j], p.lanes.impacts[i].impulse_star);
+  }
+  const std::vector<int32_t>* ints[] = {&period, &q, &code};
+  const std::vector<double>* doubles[] = {&lyap, &fmax, &imax};
+  for (int k = 0; k < 3; ++k) w.write_vector(kIntCells[k], std::span<const int32_t>(*ints[k]));
+  for (int k = 0; k < 3; ++k) w.write_vector(kDoubleCells[k], std::span<const double>(*doubles[k]));
+  w.set_int_attr("/", "row", row);
+  w.set_int_attr("/", "columns_first", p.columns.first);
+  w.set_int_attr("/", "columns_last", p.columns.last);
+  w.set_int_attr("/", "modes_propagated", p.lanes.modes_propagated);
+  w.set_string_attr("/", "identity", identity);
+  w.set_provenance(kMapPartSchema);
+  w.commit();
+}
+
 /// Row r's finished parts, kept as part files.
 class MapPartsDir::RowStore : public PartStore {
 public:
   RowStore(MapPartsDir& owner, int row) : owner_(owner), row_(row) {}
   std::vector<ColumnRange> finished() const override { return done; }
   void put(const PartResult& p) override {
-    H5Writer w(owner_.dir_.file(part_name(row_, p.columns)));
-    const int64_t n = p.columns.width();
-    std::vector<int32_t> period(n), q(n), code(n);
-    std::vector<double> lyap(n), fmax(n), imax(n, 0);
-    for (int64_t j = 0; j < n; ++j) {
-      const LaneAnalysis& a = p.analysis[j];
-      period[j] = a.period, q[j] = a.impacts_per_cycle, code[j] = a.label_code;
-      lyap[j] = a.lyapunov, fmax[j] = a.floquet_max;
-      for (int64_t i = p.lanes.offsets[j]; i < p.lanes.offsets[j + 1]; ++i)
-        imax[j] = std::max(imax[j], p.lanes.impacts[i].impulse_star);
-    }
-    const std::vector<int32_t>* ints[] = {&period, &q, &code};
-    const std::vector<double>* doubles[] = {&lyap, &fmax, &imax};
-    for (int k = 0; k < 3; ++k) w.write_vector(kIntCells[k], std::span<const int32_t>(*ints[k]));
-    for (int k = 0; k < 3; ++k) w.write_vector(kDoubleCells[k], std::span<const double>(*doubles[k]));
-    w.set_int_attr("/", "row", row_);
-    w.set_int_attr("/", "columns_first", p.columns.first);
-    w.set_int_attr("/", "columns_last", p.columns.last);
-    w.set_int_attr("/", "modes_propagated", p.lanes.modes_propagated);
-    w.set_string_attr("/", "identity", owner_.info_.identity);
-    w.set_provenance(kMapPartSchema);
-    w.commit();
+    write_map_part(owner_.out_, row_, p, owner_.info_.identity);
     done.push_back(p.columns);
   }
   std::vector<LaneStart> carry(int64_t, bool) const override {
@@ -77,7 +81,7 @@ private:
 };
 
 MapPartsDir::MapPartsDir(const std::string& out, const MapRunInfo& info, bool resume)
-    : dir_(out, info.identity, kMapJobSchema, resume), info_(info) {
+    : dir_(out, info.identity, kMapJobSchema, resume), out_(out), info_(info) {
   for (size_t r = 0; r < info.y.size(); ++r) rows_.push_back(std::make_unique<RowStore>(*this, static_cast<int>(r)));
   if (!resume) {
     H5Writer w(dir_.job_file());
@@ -87,6 +91,11 @@ MapPartsDir::MapPartsDir(const std::string& out, const MapRunInfo& info, bool re
     w.set_provenance(kMapJobSchema);
     w.commit();
   }
+  scan();
+}
+
+void MapPartsDir::scan() {
+  for (auto& row : rows_) row->done.clear();
   int r = 0;
   ColumnRange c;
   for (const std::string& name : dir_.finished_files())
@@ -101,6 +110,7 @@ PartStore& MapPartsDir::row(int r) {
 
 bool MapPartsDir::merge_into(const std::string& out,
                              const std::vector<std::pair<std::string, std::string>>& provenance) {
+  scan();
   const size_t nx = info_.x.size(), ny = info_.y.size();
   H5Writer w(out);
   w.write_vector("/x", std::span<const double>(info_.x));

@@ -29,7 +29,8 @@ public:
 
   /// The store of row r's parts (the row's SweepJob runs into it).
   PartStore& row(int r);
-  /// Merges the finished parts (cells not run: class failed, zeros) into `out`; complete when every cell is there.
+  /// Merges the finished parts on disk (other processes' included; cells not run: class failed, zeros) into `out`;
+  /// complete when every cell is there.
   bool merge_into(const std::string& out, const std::vector<std::pair<std::string, std::string>>& provenance);
   /// Deletes the directory (after a complete merge).
   void remove() { dir_.remove(); }
@@ -38,9 +39,14 @@ public:
 
 private:
   class RowStore;
+  void scan(); ///< the finished parts on disk, per row
   RunDir dir_;
+  std::string out_;
   MapRunInfo info_;
   std::vector<std::unique_ptr<RowStore>> rows_;
 };
+
+/// Writes row `row`'s finished part into the parts directory of `out` (any process; the directory's owner merges).
+void write_map_part(const std::string& out, int row, const PartResult& part, const std::string& identity);
 
 } // namespace vs

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """MPI runs through the real CLI (mpirun from Debian's OpenMPI): `mpirun -np 2` and `-np 3 --oversubscribe` write the
-file the serial run writes (every dataset and attribute bit for bit; /provenance records the ranks), and an MPI run
+file the serial run writes (a sweep, and a map on 3 ranks) (every dataset and attribute bit for bit; /provenance records the ranks), and an MPI run
 killed at a random moment (every process of the job, as a node failure would) and resumed with MPI equals it too.
 Run: VIBROSWEEP_CLI=build/vibrosweep /usr/bin/python3 tests/python/test_mpi_sweep.py
 """
@@ -71,6 +71,17 @@ def main():
                 assert r.returncode == 0, r.stderr
             same(out, ref)
         checks.append(("a killed MPI run resumed equals the serial run", killed_and_resumed))
+
+        def map_ranks():
+            job = ["map", "--preset", "paper2007", "--x", "omega:1.8:3.2:157", "--y", "contact.k:5e6:4e7:5",
+                   "--transient", "200", "--record", "20", "--threads", "1", "--quiet"]
+            serial, ranks = os.path.join(tmp, "map1.h5"), os.path.join(tmp, "map3.h5")
+            r = subprocess.run([CLI] + job + ["--out", serial], capture_output=True, text=True)
+            assert r.returncode == 0, r.stderr
+            r = subprocess.run(mpirun(3, job + ["--out", ranks]), capture_output=True, text=True, env=ENV)
+            assert r.returncode == 0, r.stderr
+            same(ranks, serial)
+        checks.append(("a map on 3 ranks equals the serial map", map_ranks))
         run_checks(checks)
 
 
