@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 namespace vs::test {
@@ -100,6 +101,39 @@ TEST(SweepJob, PartsOfAnySizeEqualOneRunOfAllLanes) {
     EXPECT_EQ(static_cast<int64_t>(store.parts.size()), (23 + part - 1) / part);
     expect_same_lanes(joined(job, store), whole.lanes);
   }
+}
+
+TEST(SweepJob, AutoPrecisionInPartsDecidesEveryBlockAsOneRun) {
+  SweepJob job = small_job(1, 1, false);
+  job.grid.clear();
+  for (int i = 0; i < 203; ++i) job.grid.push_back(0.6 + 0.013 * i);
+  job.slice = {0, job.columns()};
+  job.auto_precision = true;
+  job.spec.kernel.transient = 400; // settled P-1 lanes repeat, so their blocks stay float
+  job.precision_cfg.accuracy = 1e-3;
+  std::vector<LaneSpec> lanes;
+  std::vector<LaneStart> starts;
+  all_lanes(job, lanes, starts);
+  PrecisionSelection sel;
+  const SweepResult whole =
+      run_sweep_auto_precision(job.model, lanes, job.spec, job.precision_cfg, kNoStop, nullptr, nullptr, sel);
+  job.part_lanes = 64;
+  MemoryStore store;
+  ASSERT_TRUE(run_job(job, store, kNoStop, nullptr).complete);
+  EXPECT_EQ(store.parts.size(), 4u);
+  expect_same_lanes(joined(job, store), whole.lanes);
+  std::vector<int32_t> lane_float, block_float;
+  int64_t forced = 0;
+  for (const auto& [first, p] : store.parts) {
+    lane_float.insert(lane_float.end(), p.precision.lane_float.begin(), p.precision.lane_float.end());
+    block_float.insert(block_float.end(), p.precision.block_float.begin(), p.precision.block_float.end());
+    forced += p.precision.blocks_forced;
+  }
+  EXPECT_EQ(lane_float, sel.lane_float);
+  EXPECT_EQ(block_float, sel.block_float);
+  EXPECT_EQ(forced, sel.blocks_forced);
+  EXPECT_GT(std::count(block_float.begin(), block_float.end(), 1), 0);
+  EXPECT_GT(std::count(block_float.begin(), block_float.end(), 0), 0);
 }
 
 TEST(SweepJob, StartsChainsAndAnalysisEqualTheWholeRun) {

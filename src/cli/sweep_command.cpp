@@ -142,6 +142,12 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
   const Chain chain = parse_chain(o.chain);
   const std::vector<double> chain_values = chain.values.empty() ? std::vector<double>{0} : chain.values;
   job.slice = parse_slice(o.lanes, static_cast<int64_t>(spec.omega_star.size()));
+  if (job.auto_precision && !o.lanes.empty() &&
+      (job.slice.first % 64 != 0 ||
+       (job.slice.last % 64 != 0 && job.slice.last != static_cast<int64_t>(spec.omega_star.size()))))
+    throw UsageError("--lanes = " + o.lanes +
+                     " with --precision auto: FIRST and LAST must be multiples of 64 (LAST may be "
+                     "the grid's end), so that its blocks of lanes decide as in one run");
   if (!o.continuation.empty() && !o.lanes.empty())
     throw UsageError("--lanes: not with --continuation (each frequency starts from the previous one's end)");
   ModalSource src;

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <functional>
 #include <memory>
+#include <numeric>
 
 namespace vs {
 
@@ -438,7 +439,9 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
   const int64_t rows = chains * K;
   const bool analyzed = info.has_attr("/", "analysis_pmax");
   const bool auto_precision = info.read_string_attr("/", "precision") == "auto";
-  if (auto_precision && in.size() > 1) throw merge_error("files of a --precision auto run cannot be merged");
+  if (auto_precision)
+    for (const Input& i : in)
+      if (i.columns != i.stored) throw merge_error(i.file->path() + ": --precision auto blocks of a partial file");
   const bool info_has_grid =
       info.shape("/omega_star").at(0) == static_cast<size_t>(info.read_int_attr("/", "frequencies"));
   for (const Segment& s : segs)
@@ -489,13 +492,29 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
   }
   if (auto_precision) {
     merge_any(w, kPrecisionField, in, segs, rows, W, F);
-    if (!in.empty()) {
-      const H5Reader& f = *in[0].file;
-      write_field(w, "/precision_auto/sample_lane", f.read_vector<int64_t>("/precision_auto/sample_lane"));
-      write_field(w, "/precision_auto/sample_error", f.read_vector<double>("/precision_auto/sample_error"));
-      write_field(w, "/precision_auto/block_float", f.read_vector<int32_t>("/precision_auto/block_float"));
-      w.copy_attrs(f, "/precision_auto", {});
+    // The blocks of the inputs in column order (sample lanes counted from the output's first lane).
+    std::vector<int64_t> sample_lane;
+    std::vector<double> sample_error;
+    std::vector<int32_t> block_float;
+    int64_t forced = 0;
+    for (const Input& i : in) {
+      const H5Reader& f = *i.file;
+      for (int64_t l : f.read_vector<int64_t>("/precision_auto/sample_lane"))
+        sample_lane.push_back(l + i.stored.first - F);
+      for (double e : f.read_vector<double>("/precision_auto/sample_error")) sample_error.push_back(e);
+      for (int32_t b : f.read_vector<int32_t>("/precision_auto/block_float")) block_float.push_back(b);
+      forced += f.read_int_attr("/precision_auto", "blocks_forced");
     }
+    write_field(w, "/precision_auto/sample_lane", sample_lane);
+    write_field(w, "/precision_auto/sample_error", sample_error);
+    write_field(w, "/precision_auto/block_float", block_float);
+    if (!in.empty())
+      w.copy_attrs(*in[0].file, "/precision_auto",
+                   {"blocks", "blocks_float", "blocks_forced", "DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"});
+    w.set_int_attr("/precision_auto", "blocks", static_cast<int64_t>(block_float.size()));
+    w.set_int_attr("/precision_auto", "blocks_float",
+                   std::accumulate(block_float.begin(), block_float.end(), int64_t{0}));
+    w.set_int_attr("/precision_auto", "blocks_forced", forced);
   }
   const char* index_names[] = {"/lanes/chain_index", "/lanes/start_index", "/lanes/frequency_index"};
   for (const char* name : index_names) w.create_vector<int32_t>(name, static_cast<size_t>(rows * W));

@@ -120,8 +120,8 @@ SweepResult run_sweep_auto_precision(const ModalModel& model, const std::vector<
       unsafe = unsafe_in_float(model, rest_f.lanes, at[l], spec.kernel, cfg);
     if (unsafe) sel.block_float[b] = 0, ++sel.blocks_forced;
   }
-  // Phase 3: every lane of a double block in double: in the same SIMD batch slots as in an all-double run, so
-  // bit for bit its results (the tail of n mod the double width runs on the scalar path in both).
+  // Phase 3: every lane of a double block in double, bit for bit its results in an all-double run (a lane's result does
+  // not depend on its place in a kernel call).
   for (int64_t l = 0; l < n; ++l)
     if (!sel.block_float[l / W]) double_lanes.push_back(l);
   const SweepResult rest_d = run(double_lanes, in_double);

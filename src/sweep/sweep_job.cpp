@@ -47,11 +47,11 @@ template <class T> std::vector<T> permute(const std::vector<T>& v, const std::ve
 } // namespace
 
 int64_t part_columns(const SweepJob& job) {
-  if (job.auto_precision) return std::max<int64_t>(1, job.slice.width()); // blocks decide with their neighbours
+  if (job.auto_precision && job.rows() > 1) return std::max<int64_t>(1, job.slice.width()); // blocks span rows
   if (!job.continuation.empty() && grid_direction(job.grid) == 0) return std::max<int64_t>(1, job.slice.width());
   constexpr int64_t kPartBytes = int64_t{64} << 20, kMaxLanes = 65536, kMinLanes = 64;
   int64_t lanes = job.part_lanes > 0 ? job.part_lanes : std::clamp(kPartBytes / lane_bytes(job), kMinLanes, kMaxLanes);
-  if (job.part_lanes <= 0) lanes -= lanes % 64;
+  if (job.part_lanes <= 0 || job.auto_precision) lanes = std::max<int64_t>(64, lanes - lanes % 64); // whole blocks
   return std::max<int64_t>(1, lanes / std::max<int64_t>(1, job.rows()));
 }
 
@@ -119,6 +119,49 @@ PartResult run_continuation_part(const SweepJob& job, const ColumnRange& columns
   return part;
 }
 
+// --precision auto, one row: the part's lanes plus one float block on each side, so that every block of the part
+// decides with its neighbours' samples as in one run of all lanes; the part's blocks are kept.
+PartResult run_auto_precision_part(const SweepJob& job, const ColumnRange& columns, const std::atomic<bool>& stop,
+                                   const std::function<void(int64_t)>& progress) {
+  const Target target = job.spec.target == Target::Best ? best_target() : job.spec.target;
+  const int64_t Wf = batch_width(target, Precision::Float);
+  if (columns.first % Wf != 0) throw std::logic_error("run_part: --precision auto parts begin at a whole block");
+  const ColumnRange ext{std::max<int64_t>(0, columns.first - Wf), std::min(job.columns(), columns.last + Wf)};
+  std::vector<LaneSpec> lanes;
+  std::vector<LaneStart> starts;
+  lanes_of(job, ext, lanes, starts);
+  const ProgressFn report = [&](int64_t done, int64_t total, double) {
+    if (progress) progress(done * columns.width() / std::max<int64_t>(1, total));
+  };
+  PrecisionSelection sel;
+  const SweepResult res =
+      run_sweep_auto_precision(job.model, lanes, job.spec, job.precision_cfg, stop, report, nullptr, sel);
+  PartResult part;
+  part.columns = {columns.first, res.complete ? columns.last : columns.first};
+  if (!res.complete) return part;
+  const int64_t off = columns.first - ext.first, w = columns.width();
+  std::vector<int64_t> keep(w);
+  for (int64_t j = 0; j < w; ++j) keep[j] = off + j;
+  part.lanes = reorder(res.lanes, keep, job.model.modes, job.spec.kernel);
+  PrecisionSelection& p = part.precision;
+  p.block = sel.block, p.accuracy = sel.accuracy, p.margin = sel.margin;
+  p.lane_float = permute(sel.lane_float, keep);
+  const auto blocks = static_cast<int64_t>(sel.block_float.size());
+  auto sampled_ok = [&](int64_t b) { return sel.sample_error[b] <= sel.margin * sel.accuracy; };
+  for (int64_t b = off / Wf; b < (off + w + Wf - 1) / Wf; ++b) {
+    p.sample_lane.push_back(sel.sample_lane[b] - off);
+    p.sample_error.push_back(sel.sample_error[b]);
+    p.block_float.push_back(sel.block_float[b]);
+    const bool chosen = sampled_ok(b) && (b == 0 || sampled_ok(b - 1)) && (b + 1 == blocks || sampled_ok(b + 1));
+    p.blocks_forced += chosen && !sel.block_float[b]; // float by the samples, sent back by the float pass
+  }
+  if (job.analyze) {
+    const SweepResult kept{part.lanes, w, true, 0};
+    part.analysis = analyze_lanes(job.model, permute(lanes, keep), job.spec, kept, job.analysis);
+  }
+  return part;
+}
+
 } // namespace
 
 PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::vector<LaneStart>* carry_in,
@@ -128,13 +171,17 @@ PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::
   lanes_of(job, columns, lanes, starts);
   if (!job.continuation.empty()) return run_continuation_part(job, columns, carry_in, lanes, starts, stop, progress);
   const int64_t R = job.rows(), w = columns.width();
+  if (job.auto_precision && R == 1) return run_auto_precision_part(job, columns, stop, progress);
   const int N = job.model.modes;
-  // The kernel takes the lanes column by column, so that an interrupted call has finished whole columns.
+  // The kernel takes the lanes column by column, so that an interrupted call has finished whole columns (in lane
+  // order with --precision auto, whose blocks of lanes decide together, as in one run).
+  const bool column_major = R > 1 && !job.auto_precision;
+  auto kernel_index = [&](int64_t r, int64_t j, int64_t width) { return column_major ? j * R + r : r * width + j; };
   std::vector<int64_t> by_column;
   for (int64_t j = 0; j < w; ++j)
     for (int64_t r = 0; r < R; ++r) by_column.push_back(r * w + j);
-  const std::vector<LaneSpec> kernel_lanes = R > 1 ? permute(lanes, by_column) : lanes;
-  const std::vector<LaneStart> kernel_starts = R > 1 ? permute(starts, by_column) : starts;
+  const std::vector<LaneSpec> kernel_lanes = column_major ? permute(lanes, by_column) : lanes;
+  const std::vector<LaneStart> kernel_starts = column_major ? permute(starts, by_column) : starts;
   const ProgressFn report = [&](int64_t done, int64_t, double) {
     if (progress) progress(done);
   };
@@ -149,7 +196,7 @@ PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::
   part.columns = {columns.first, columns.first + cols};
   std::vector<int64_t> to_kernel(cols * R); // row-major index -> kernel index
   for (int64_t j = 0; j < cols; ++j)
-    for (int64_t r = 0; r < R; ++r) to_kernel[r * cols + j] = j * R + r;
+    for (int64_t r = 0; r < R; ++r) to_kernel[r * cols + j] = kernel_index(r, j, w);
   if (cols < w) { // drop the unfinished lanes
     std::vector<int64_t> first(cols * R);
     for (int64_t l = 0; l < cols * R; ++l) first[l] = l;
@@ -165,15 +212,15 @@ PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::
       for (int c = 0; c < C; ++c)
         for (int64_t j = 0; j < cols; ++j) {
           groups.emplace_back();
-          for (int k = 0; k < K; ++k) groups.back().push_back(static_cast<int>(j * R + c * K + k));
+          for (int k = 0; k < K; ++k) groups.back().push_back(static_cast<int>(kernel_index(c * K + k, j, w)));
         }
       part.multistart = group_attractors(job.model, res.lanes, a, groups, job.spec.kernel.strobe, job.analysis);
       part.multistart.attractor = permute(part.multistart.attractor, to_kernel);
       part.multistart.basin_fraction = permute(part.multistart.basin_fraction, to_kernel);
     }
-    part.analysis = R > 1 ? permute(a, to_kernel) : a;
+    part.analysis = column_major ? permute(a, to_kernel) : a;
   }
-  part.lanes = R > 1 ? reorder(res.lanes, to_kernel, N, job.spec.kernel) : std::move(res.lanes);
+  part.lanes = column_major ? reorder(res.lanes, to_kernel, N, job.spec.kernel) : std::move(res.lanes);
   return part;
 }
 
