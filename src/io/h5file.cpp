@@ -209,6 +209,7 @@ H5Writer::H5Writer(std::string path) : path_(std::move(path)) {
 }
 
 H5Writer::~H5Writer() {
+  close_datasets();
   if (file_ >= 0) {
     H5Fclose(file_);
     std::remove(partial_.c_str());
@@ -334,8 +335,7 @@ template <H5Scalar T>
 void H5Writer::write_slab(const std::string& name, std::size_t offset, std::span<const T> values) {
   const std::string obj = absolute(name);
   if (values.empty()) return;
-  Hid dset(H5Dopen2(file(), obj.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot open the dataset");
+  const hid_t dset = slab_dataset(obj);
   const auto [fspace, mspace] = slab_spaces(path_, obj, dset, offset, values.size());
   if (H5Dwrite(dset, H5Type<T>::memory(), mspace, fspace, H5P_DEFAULT, values.data()) < 0)
     throw fail_hdf5(path_, obj, "cannot write the dataset");
@@ -362,8 +362,7 @@ void H5Writer::write_string_slab(const std::string& name, std::size_t offset, co
     if (s.find('\0') != std::string::npos) throw fail(path_, obj, "a string contains a NUL character");
     ptrs.push_back(s.c_str());
   }
-  Hid dset(H5Dopen2(file(), obj.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot open the dataset");
+  const hid_t dset = slab_dataset(obj);
   Hid type(H5Dget_type(dset), H5Tclose);
   const auto [fspace, mspace] = slab_spaces(path_, obj, dset, offset, values.size());
   if (H5Dwrite(dset, type, mspace, fspace, H5P_DEFAULT, ptrs.data()) < 0)
@@ -387,8 +386,7 @@ template <H5Scalar T>
 void H5Writer::write_row_slab(const std::string& name, std::size_t row, std::size_t col, std::span<const T> values) {
   const std::string obj = absolute(name);
   if (values.empty()) return;
-  Hid dset(H5Dopen2(file(), obj.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot open the dataset");
+  const hid_t dset = slab_dataset(obj);
   Hid fspace(H5Dget_space(dset), H5Sclose);
   hsize_t dims[2] = {0, 0};
   if (!fspace.ok() || H5Sget_simple_extent_ndims(fspace) != 2) throw fail(path_, obj, "is not a 2-D dataset");
@@ -502,7 +500,25 @@ void H5Writer::set_provenance(const std::string& schema) {
   set_string_attr("/", "program_version", VIBROSWEEP_VERSION);
 }
 
+std::int64_t H5Writer::slab_dataset(const std::string& obj) {
+  if (const auto it = open_.find(obj); it != open_.end()) return it->second;
+  // 16 MB of chunk cache, fully written chunks evicted first: slabs that fill a chunk in pieces compress it once.
+  Hid dapl(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose);
+  if (!dapl.ok() || H5Pset_chunk_cache(dapl, 1021, std::size_t{16} << 20, 1.0) < 0)
+    throw fail_hdf5(path_, obj, "cannot set the chunk cache");
+  const hid_t id = H5Dopen2(file(), obj.c_str(), dapl);
+  if (id < 0) throw fail_hdf5(path_, obj, "cannot open the dataset");
+  open_.emplace(obj, id);
+  return id;
+}
+
+void H5Writer::close_datasets() {
+  for (const auto& [name, id] : open_) H5Dclose(id);
+  open_.clear();
+}
+
 void H5Writer::finish(std::int64_t complete) {
+  close_datasets();
   set_int_attr("/", "complete", complete);
   const hid_t f = file_;
   file_ = -1;

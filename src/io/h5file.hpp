@@ -4,6 +4,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -133,9 +134,13 @@ private:
   std::int64_t open_object(const std::string& object); ///< a new handle; groups created on demand
   void finish(std::int64_t complete);
   std::int64_t file() const; ///< the open file, or throws once committed
+  /// A dataset written in slabs, kept open until the commit (so its chunks are compressed once, when complete).
+  std::int64_t slab_dataset(const std::string& obj);
+  void close_datasets(); ///< closes the datasets slab_dataset opened
 
   std::string path_, partial_;
   std::int64_t file_ = -1;
+  std::map<std::string, std::int64_t> open_;
 };
 
 /// Reads an HDF5 file read-only; every failure is an IoError naming the file and the object.

@@ -264,10 +264,25 @@ namespace {
 
 // Columns of an input file that a merge takes: `columns` of the file that stores `stored`.
 struct Input {
-  std::shared_ptr<H5Reader> file;
+  std::string path;
   ColumnRange columns, stored;
   /// Where lane (row r, column col) is in the file's per-lane datasets.
   int64_t at(int64_t r, int64_t col) const { return r * stored.width() + (col - stored.first); }
+};
+
+// The inputs of a merge opened one at a time: a merge of thousands of parts holds one open.
+class InputFiles {
+public:
+  const H5Reader& get(const Input& i) {
+    if (!file_ || file_->path() != i.path) {
+      file_.reset();
+      file_ = std::make_unique<H5Reader>(i.path);
+    }
+    return *file_;
+  }
+
+private:
+  std::unique_ptr<H5Reader> file_;
 };
 
 // A run of output columns [first, last): from input `source`, or no input (-1: lanes not run).
@@ -281,77 +296,87 @@ using SegmentOmega = std::function<std::vector<double>(const Segment&)>;
 
 // Copies a per-lane (or per-group) field from the inputs into the output, row by row, gaps filled.
 template <H5Scalar T>
-void merge_field(H5Writer& w, const LaneField& f, const std::vector<Input>& in, const std::vector<Segment>& segs,
-                 int64_t rows, int64_t W, int64_t F) {
+void merge_field(H5Writer& w, const LaneField& f, const std::vector<Input>& in, InputFiles& files,
+                 const std::vector<Segment>& segs, int64_t rows, int64_t W, int64_t F) {
   w.create_vector<T>(f.name, static_cast<size_t>(rows * W), {}, static_cast<T>(f.fill));
-  for (int64_t r = 0; r < rows; ++r)
-    for (const Segment& s : segs) {
-      if (s.source < 0) continue;
-      const auto v = in[s.source].file->read_slab<T>(f.name, in[s.source].at(r, s.columns.first), s.columns.width());
+  for (const Segment& s : segs) {
+    if (s.source < 0) continue;
+    const H5Reader& file = files.get(in[s.source]);
+    for (int64_t r = 0; r < rows; ++r) {
+      const auto v = file.read_slab<T>(f.name, in[s.source].at(r, s.columns.first), s.columns.width());
       w.write_slab<T>(f.name, r * W + (s.columns.first - F), std::span<const T>(v));
     }
-}
-
-void merge_any(H5Writer& w, const LaneField& f, const std::vector<Input>& in, const std::vector<Segment>& segs,
-               int64_t rows, int64_t W, int64_t F) {
-  switch (f.kind) {
-  case Kind::I32: return merge_field<int32_t>(w, f, in, segs, rows, W, F);
-  case Kind::I64: return merge_field<int64_t>(w, f, in, segs, rows, W, F);
-  case Kind::F64: return merge_field<double>(w, f, in, segs, rows, W, F);
   }
 }
 
-// The CSR impact arrays in lane order: each input's row segment appended in column order.
-int64_t merge_impacts(H5Writer& w, const std::vector<Input>& in, const std::vector<Segment>& segs, int64_t rows,
-                      int64_t W, int compress) {
+void merge_any(H5Writer& w, const LaneField& f, const std::vector<Input>& in, InputFiles& files,
+               const std::vector<Segment>& segs, int64_t rows, int64_t W, int64_t F) {
+  switch (f.kind) {
+  case Kind::I32: return merge_field<int32_t>(w, f, in, files, segs, rows, W, F);
+  case Kind::I64: return merge_field<int64_t>(w, f, in, files, segs, rows, W, F);
+  case Kind::F64: return merge_field<double>(w, f, in, files, segs, rows, W, F);
+  }
+}
+
+// The CSR impact arrays in lane order: each input's row segment appended in column order (the destinations of every
+// (segment, row) counted first, so that each input is read in one visit).
+int64_t merge_impacts(H5Writer& w, const std::vector<Input>& in, InputFiles& files, const std::vector<Segment>& segs,
+                      int64_t rows, int64_t W, int compress) {
+  const auto S = static_cast<int64_t>(segs.size());
+  std::vector<int64_t> count(S * rows, 0), dest(S * rows, 0); // [s * rows + r]
+  for (int64_t s = 0; s < S; ++s)
+    if (segs[s].source >= 0) {
+      const Input& i = in[segs[s].source];
+      const H5Reader& f = files.get(i);
+      for (int64_t r = 0; r < rows; ++r)
+        count[s * rows + r] = f.read_slab<int64_t>("/impacts/offsets", i.at(r, segs[s].columns.last), 1)[0] -
+                              f.read_slab<int64_t>("/impacts/offsets", i.at(r, segs[s].columns.first), 1)[0];
+    }
   int64_t total = 0;
   for (int64_t r = 0; r < rows; ++r)
-    for (const Segment& s : segs)
-      if (s.source >= 0) {
-        const Input& i = in[s.source];
-        total += i.file->read_slab<int64_t>("/impacts/offsets", i.at(r, s.columns.last), 1)[0] -
-                 i.file->read_slab<int64_t>("/impacts/offsets", i.at(r, s.columns.first), 1)[0];
-      }
+    for (int64_t s = 0; s < S; ++s) dest[s * rows + r] = total, total += count[s * rows + r];
   const Chunking big{.chunk = 1 << 16, .deflate = compress, .shuffle = true};
   for (const char* name : kImpactArrays) w.create_vector<double>(name, static_cast<size_t>(total), big);
   w.create_vector<int64_t>("/impacts/offsets", static_cast<size_t>(rows * W + 1));
-  int64_t at = 0, lane = 0;
   const int64_t zero = 0;
   w.write_slab<int64_t>("/impacts/offsets", 0, std::span<const int64_t>(&zero, 1));
-  for (int64_t r = 0; r < rows; ++r)
-    for (const Segment& s : segs) {
-      const int64_t width = s.columns.width();
+  const int64_t F = segs.empty() ? 0 : segs.front().columns.first;
+  for (int64_t s = 0; s < S; ++s) {
+    const Segment& g = segs[s];
+    const int64_t width = g.columns.width();
+    const H5Reader* f = g.source >= 0 ? &files.get(in[g.source]) : nullptr;
+    for (int64_t r = 0; r < rows; ++r) {
+      const int64_t at = dest[s * rows + r];
       std::vector<int64_t> out(width, at);
-      if (s.source >= 0) {
-        const H5Reader& f = *in[s.source].file;
-        const auto off = f.read_slab<int64_t>("/impacts/offsets", in[s.source].at(r, s.columns.first), width + 1);
+      if (f) {
+        const auto off = f->read_slab<int64_t>("/impacts/offsets", in[g.source].at(r, g.columns.first), width + 1);
         for (int64_t j = 0; j < width; ++j) out[j] = at + off[j + 1] - off[0];
         for (int64_t from = off[0]; from < off[width]; from += kCopyPiece) {
-          const int64_t count = std::min<int64_t>(kCopyPiece, off[width] - from);
+          const int64_t n = std::min<int64_t>(kCopyPiece, off[width] - from);
           for (const char* name : kImpactArrays) {
-            const auto v = f.read_slab<double>(name, from, count);
+            const auto v = f->read_slab<double>(name, from, n);
             w.write_slab<double>(name, at + (from - off[0]), std::span<const double>(v));
           }
         }
-        at += off[width] - off[0];
       }
-      w.write_slab<int64_t>("/impacts/offsets", lane + 1, std::span<const int64_t>(out));
-      lane += width;
+      w.write_slab<int64_t>("/impacts/offsets", r * W + (g.columns.first - F) + 1, std::span<const int64_t>(out));
     }
+  }
   return total;
 }
 
 // Labels of every lane from its class, and the bands of row 0 (chain value 0, start 0) in column order.
-void merge_labels_and_bands(H5Writer& w, const std::vector<Input>& in, const std::vector<Segment>& segs, int64_t rows,
-                            int64_t W, const SegmentOmega& omega, int64_t F, MergeResult& res) {
+void merge_labels_and_bands(H5Writer& w, const std::vector<Input>& in, InputFiles& files,
+                            const std::vector<Segment>& segs, int64_t rows, int64_t W, const SegmentOmega& omega,
+                            int64_t F, MergeResult& res) {
   w.create_strings("/label", static_cast<size_t>(rows * W));
   std::vector<Band>& bands = res.bands;
-  for (int64_t r = 0; r < rows; ++r)
-    for (const Segment& s : segs) {
+  for (const Segment& s : segs)
+    for (int64_t r = 0; r < rows; ++r) {
       const int64_t width = s.columns.width();
       std::vector<int32_t> code(width, kLabelFailed), period(width, 0), q(width, 0);
       if (s.source >= 0) {
-        const H5Reader& f = *in[s.source].file;
+        const H5Reader& f = files.get(in[s.source]);
         const int64_t from = in[s.source].at(r, s.columns.first);
         code = f.read_slab<int32_t>("/label_code", from, width);
         period = f.read_slab<int32_t>("/period", from, width);
@@ -393,24 +418,26 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
   const H5Reader info(info_path);
   const std::string identity = info.read_string_attr("/", "identity");
   std::vector<Input> in;
+  InputFiles files;
   for (const MergeInput& mi : inputs) {
     const std::string& p = mi.path;
-    Input i{std::make_shared<H5Reader>(p), {}, {}};
-    const std::string schema = i.file->has_attr("/", "schema") ? i.file->read_string_attr("/", "schema") : "";
+    Input i{p, {}, {}};
+    const H5Reader& f = files.get(i);
+    const std::string schema = f.has_attr("/", "schema") ? f.read_string_attr("/", "schema") : "";
     if (schema != kPartSchema && schema != kSweepSchema)
       throw merge_error(p + ": not a vibrosweep sweep or part file (schema '" + schema + "')");
-    if (!i.file->has_attr("/", "identity") || i.file->read_string_attr("/", "identity") != identity)
+    if (!f.has_attr("/", "identity") || f.read_string_attr("/", "identity") != identity)
       throw merge_error(p + ": made by another run (its parameters, grid or options differ from " + info_path + ")");
-    if (mi.ranges.empty() && i.file->has_attr("/", "complete") && i.file->read_int_attr("/", "complete") != 1)
+    if (mi.ranges.empty() && f.has_attr("/", "complete") && f.read_int_attr("/", "complete") != 1)
       throw merge_error(p + ": an incomplete run (complete = 0); resume it first");
-    i.stored = sweep_file_columns(*i.file);
+    i.stored = sweep_file_columns(f);
     if (mi.ranges.empty()) {
       i.columns = i.stored;
       in.push_back(std::move(i));
     }
     for (const ColumnRange& c : mi.ranges) {
       if (c.first < i.stored.first || c.last > i.stored.last) throw merge_error(p + ": holds no such columns");
-      in.push_back({i.file, c, i.stored});
+      in.push_back({i.path, c, i.stored});
     }
   }
   std::sort(in.begin(), in.end(), [](const Input& a, const Input& b) { return a.columns.first < b.columns.first; });
@@ -441,15 +468,15 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
   const bool auto_precision = info.read_string_attr("/", "precision") == "auto";
   if (auto_precision)
     for (const Input& i : in)
-      if (i.columns != i.stored) throw merge_error(i.file->path() + ": --precision auto blocks of a partial file");
+      if (i.columns != i.stored) throw merge_error(i.path + ": --precision auto blocks of a partial file");
   const bool info_has_grid =
       info.shape("/omega_star").at(0) == static_cast<size_t>(info.read_int_attr("/", "frequencies"));
   for (const Segment& s : segs)
     if (s.source < 0 && !info_has_grid) throw merge_error("no grid for the columns no input holds");
   // A segment's frequencies: from its input, for a gap from the job file's grid (read per segment: no per-lane vector).
   const SegmentOmega omega = [&](const Segment& s) {
-    return s.source >= 0 ? in[s.source].file->read_slab<double>("/omega_star", in[s.source].at(0, s.columns.first),
-                                                                s.columns.width())
+    return s.source >= 0 ? files.get(in[s.source])
+                               .read_slab<double>("/omega_star", in[s.source].at(0, s.columns.first), s.columns.width())
                          : info.read_slab<double>("/omega_star", s.columns.first, s.columns.width());
   };
 
@@ -468,37 +495,40 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
     for (int64_t r = 0; r < rows; ++r)
       w.write_slab<double>("/omega_star", r * W + (s.columns.first - F), std::span<const double>(v));
   }
-  res.impacts = merge_impacts(w, in, segs, rows, W, opt.compress);
-  for (const LaneField& f : kStatusFields) merge_any(w, f, in, segs, rows, W, F);
-  for (int64_t r = 0; r < rows; ++r)
-    for (const Segment& s : segs)
-      if (s.source >= 0)
-        for (int32_t st : in[s.source].file->read_slab<int32_t>("/lane_status", in[s.source].at(r, s.columns.first),
-                                                                s.columns.width()))
+  res.impacts = merge_impacts(w, in, files, segs, rows, W, opt.compress);
+  for (const LaneField& f : kStatusFields) merge_any(w, f, in, files, segs, rows, W, F);
+  for (const Segment& s : segs)
+    if (s.source >= 0)
+      for (int64_t r = 0; r < rows; ++r)
+        for (int32_t st :
+             files.get(in[s.source])
+                 .read_slab<int32_t>("/lane_status", in[s.source].at(r, s.columns.first), s.columns.width()))
           res.failed += st != kLaneOk && st != kLaneNotRun;
   if (analyzed) {
-    for (const LaneField& f : kAnalysisFields) merge_any(w, f, in, segs, rows, W, F);
-    merge_labels_and_bands(w, in, segs, rows, W, omega, F, res);
+    for (const LaneField& f : kAnalysisFields) merge_any(w, f, in, files, segs, rows, W, F);
+    merge_labels_and_bands(w, in, files, segs, rows, W, omega, F, res);
     if (K > 1) {
-      for (const LaneField& f : kStartsFields) merge_any(w, f, in, segs, f.axis == Axis::Lane ? rows : chains, W, F);
-      for (int64_t c = 0; c < chains; ++c)
-        for (const Segment& s : segs)
-          if (s.source >= 0)
-            for (int32_t a : in[s.source].file->read_slab<int32_t>(
-                     "/starts/attractor_count", in[s.source].at(c, s.columns.first), s.columns.width()))
+      for (const LaneField& f : kStartsFields)
+        merge_any(w, f, in, files, segs, f.axis == Axis::Lane ? rows : chains, W, F);
+      for (const Segment& s : segs)
+        if (s.source >= 0)
+          for (int64_t c = 0; c < chains; ++c)
+            for (int32_t a : files.get(in[s.source])
+                                 .read_slab<int32_t>("/starts/attractor_count", in[s.source].at(c, s.columns.first),
+                                                     s.columns.width()))
               res.groups_multi += a > 1;
       res.groups = chains * W;
     }
   }
   if (auto_precision) {
-    merge_any(w, kPrecisionField, in, segs, rows, W, F);
+    merge_any(w, kPrecisionField, in, files, segs, rows, W, F);
     // The blocks of the inputs in column order (sample lanes counted from the output's first lane).
     std::vector<int64_t> sample_lane;
     std::vector<double> sample_error;
     std::vector<int32_t> block_float;
     int64_t forced = 0;
     for (const Input& i : in) {
-      const H5Reader& f = *i.file;
+      const H5Reader& f = files.get(i);
       for (int64_t l : f.read_vector<int64_t>("/precision_auto/sample_lane"))
         sample_lane.push_back(l + i.stored.first - F);
       for (double e : f.read_vector<double>("/precision_auto/sample_error")) sample_error.push_back(e);
@@ -509,7 +539,7 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
     write_field(w, "/precision_auto/sample_error", sample_error);
     write_field(w, "/precision_auto/block_float", block_float);
     if (!in.empty())
-      w.copy_attrs(*in[0].file, "/precision_auto",
+      w.copy_attrs(files.get(in[0]), "/precision_auto",
                    {"blocks", "blocks_float", "blocks_forced", "DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"});
     w.set_int_attr("/precision_auto", "blocks", static_cast<int64_t>(block_float.size()));
     w.set_int_attr("/precision_auto", "blocks_float",
@@ -531,7 +561,7 @@ MergeResult merge_sweep_files(const std::string& info_path, const std::vector<Me
   for (const Segment& s : segs)
     if (s.source >= 0) {
       done += s.columns.width() * rows;
-      propagated = std::max(propagated, in[s.source].file->read_int_attr("/", "modes_propagated"));
+      propagated = std::max(propagated, files.get(in[s.source]).read_int_attr("/", "modes_propagated"));
     }
   w.set_int_attr("/", "modes_propagated", propagated);
   w.set_int_attr("/", "lanes_done", done);
