@@ -28,8 +28,8 @@ _spec = importlib.util.spec_from_loader("h5same", _loader)
 h5same = importlib.util.module_from_spec(_spec)
 _loader.exec_module(h5same)
 
-# About 2.5 s on two cores, in parts of 128 lanes: a kill at a random moment falls inside some part.
-JOB = ["sweep", "--preset", "paper2007", "--omega", "0.5:3.5:3001", "--transient", "400", "--record", "20",
+# About 3 s on two cores, in parts of 128 lanes: a kill at a random moment falls inside some part.
+JOB = ["sweep", "--preset", "paper2007", "--omega", "0.5:3.5:3001", "--transient", "600", "--record", "20",
        "--analyze", "--starts", "2", "--part-lanes", "128", "--threads", "2", "--quiet"]
 
 
@@ -87,9 +87,13 @@ def test_killed_at_random_moments_and_resumed_equals_the_uninterrupted_run(tmp, 
             assert "--resume" in err, err
         if n == 1:  # a kill during the resume too
             q = subprocess.Popen([CLI] + args + ["--resume"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            time.sleep(0.5)
+            time.sleep(0.3)
             q.kill()
             q.wait()
+            if q.returncode == 0:
+                print("  the kill of the resume came after its end")
+                same(out, ref)
+                continue
         r = run(args + ["--resume"])
         assert r.returncode == 0, r.stderr
         assert not os.path.exists(out + ".parts")
