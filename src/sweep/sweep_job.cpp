@@ -49,9 +49,9 @@ template <class T> std::vector<T> permute(const std::vector<T>& v, const std::ve
 int64_t part_columns(const SweepJob& job) {
   if (job.auto_precision && job.rows() > 1) return std::max<int64_t>(1, job.slice.width()); // blocks span rows
   if (!job.continuation.empty() && grid_direction(job.grid) == 0) return std::max<int64_t>(1, job.slice.width());
-  // A GPU call should fill the device (1 GB of results, up to 2^20 lanes); a CPU part, 64 MB (up to 65536 lanes).
+  // A GPU call should fill the device (1 GB of results, up to 2^20 lanes); a CPU part, 128 MB (up to 65536 lanes).
   const bool gpu = job.spec.backend == Backend::Cuda;
-  const int64_t part_bytes = int64_t{gpu ? 1024 : 64} << 20, max_lanes = gpu ? int64_t{1} << 20 : 65536;
+  const int64_t part_bytes = int64_t{gpu ? 1024 : 128} << 20, max_lanes = gpu ? int64_t{1} << 20 : 65536;
   int64_t lanes = job.part_lanes > 0 ? job.part_lanes : std::clamp(part_bytes / lane_bytes(job), int64_t{64}, max_lanes);
   if (job.part_lanes <= 0 || job.auto_precision) lanes = std::max<int64_t>(64, lanes - lanes % 64); // whole blocks
   return std::max<int64_t>(1, lanes / std::max<int64_t>(1, job.rows()));
