@@ -111,6 +111,7 @@ Command add_map_command(CLI::App& app) {
             std::vector<Params> rows;
             for (double v : y.values) rows.push_back(with_value(p, y.key, v, k_b)); // all rows valid before work
             check_writable(opt->out);
+            check_output_is_no_input(opt->out, {{"--config", opt->params.config}, {"--modal", opt->run.modal_file}});
             spec.kernel = analysis_kernel(spec.kernel, opt->analysis);
             const size_t nx = x.values.size(), ny = y.values.size();
             ModalSource src = opt->run.modal(p);

@@ -103,6 +103,7 @@ Command add_modes_command(CLI::App& app) {
   return {sub, [opt]() {
             const Params p = opt->params.load();
             if (!opt->out.empty()) check_writable(opt->out);
+            if (!opt->out.empty()) check_output_is_no_input(opt->out, {{"--config", opt->params.config}});
             const ModeSet ms = solve_modes(p);
             if (opt->json)
               print_json(ms);

@@ -3,6 +3,7 @@
 #include "model/param_input.hpp"
 
 #include <cstdlib>
+#include <filesystem>
 
 namespace vs::cli {
 
@@ -29,6 +30,14 @@ Params ParamOptions::load() const {
     all.push_back("model.modes=" + modes);
   }
   return load_params(preset, config, all);
+}
+
+void check_output_is_no_input(const std::string& out, const std::vector<std::pair<const char*, std::string>>& inputs) {
+  std::error_code ec;
+  for (const auto& [option, path] : inputs)
+    if (!path.empty() && std::filesystem::exists(path, ec) && std::filesystem::exists(out, ec) &&
+        std::filesystem::equivalent(path, out, ec))
+      throw UsageError("--out " + out + " is the " + option + " input; choose another output file");
 }
 
 } // namespace vs::cli

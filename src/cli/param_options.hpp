@@ -27,4 +27,7 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Refuses an output path that names one of the inputs (the same file by any path), before any work.
+void check_output_is_no_input(const std::string& out, const std::vector<std::pair<const char*, std::string>>& inputs);
+
 } // namespace vs::cli

@@ -34,7 +34,7 @@ struct SweepOptions {
   bool quiet = false, analyze = false;
   AnalysisConfig analysis;
   int starts = 1;
-  uint64_t seed = 1;
+  int64_t seed = 1;
   double spread = 3;
   std::string continuation, chain;
   AutoOptions autos;
@@ -132,9 +132,11 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
   if (o.compress < 0 || o.compress > 9)
     throw UsageError("--compress = " + std::to_string(o.compress) + ": must be in [0, 9]");
   check_writable(o.out);
+  check_output_is_no_input(o.out, {{"--config", o.params.config}, {"--modal", o.run.modal_file}});
   if (o.starts < 1 || o.starts > 4096)
     throw UsageError("--starts = " + std::to_string(o.starts) + ": must be in [1, 4096]");
   if (!(o.spread > 0 && o.spread <= 100)) throw UsageError("--spread must be in (0, 100]");
+  if (o.seed < 0) throw UsageError("--seed = " + std::to_string(o.seed) + ": must be in [0, 9223372036854775807]");
   if (!o.continuation.empty() && o.continuation != "up" && o.continuation != "down")
     throw UsageError("--continuation = " + o.continuation + ": must be up or down");
   if (job.auto_precision && !o.continuation.empty())
@@ -162,7 +164,7 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
   spec.omega_star.clear();
   job.spec = spec;
   job.starts = o.starts;
-  job.seed = o.seed;
+  job.seed = static_cast<uint64_t>(o.seed);
   job.spread = o.spread;
   job.analyze = o.analyze;
   job.analysis = o.analysis;

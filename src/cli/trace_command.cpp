@@ -37,6 +37,7 @@ Command add_trace_command(CLI::App& app) {
             const SweepSpec spec = run.spec();
             check_omega(opt->omega, "--omega");
             check_writable(opt->out);
+            check_output_is_no_input(opt->out, {{"--config", opt->params.config}, {"--modal", opt->run.modal_file}});
             const ModalSource src = run.modal(p);
             const LaneSpec lane = lanes_for(p, src.model.omega1, {opt->omega}).front();
             const auto t0 = std::chrono::steady_clock::now();

@@ -2,6 +2,7 @@
 #include "io/modal_h5.hpp"
 
 #include "io/h5file.hpp"
+#include "model/params.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -199,8 +200,9 @@ ModalModel read_modal_h5(const std::string& path) {
 
   ModalModel m;
   const std::int64_t modes = r.read_int_attr("/", "modes");
-  if (modes < 1 || modes > std::numeric_limits<int>::max())
-    throw v.error("/", "attribute 'modes' = " + std::to_string(modes) + " must be at least 1");
+  if (modes < 1 || modes > kMaxModes) // the kernel's per-lane arrays hold kMaxModes modes per state
+    throw v.error("/", "attribute 'modes' = " + std::to_string(modes) + " must be in [1, " + std::to_string(kMaxModes) +
+                           "] (the most modes per state the kernel holds)");
   m.modes = static_cast<int>(modes);
   m.omega1 = v.positive_attr("omega1_rad_s");
   m.k_b = v.positive_attr("k_b");

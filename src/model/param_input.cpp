@@ -9,6 +9,7 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -249,6 +250,14 @@ template <class F> decltype(auto) located(const std::string& path, const toml::s
 
 // The entries of a TOML config file.
 Source read_config(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st)) throw ParamError("config file '" + path + "': no such file");
+  if (!std::filesystem::is_regular_file(st)) // a directory, a FIFO or a device would hang or read without end
+    throw ParamError("config file '" + path + "': not a regular file");
+  constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
+  if (std::filesystem::file_size(path, ec) > kMaxConfigBytes)
+    throw ParamError("config file '" + path + "': larger than 1 MiB, not a parameter file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParamError("cannot open config file '" + path + "'");
   std::ostringstream text;

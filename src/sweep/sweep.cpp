@@ -88,6 +88,8 @@ std::vector<double> parse_omega_grid(const std::string& text) {
   const auto parts = split(text, ':');
   if (parts.size() != 3) throw std::invalid_argument("--omega = '" + text + "': expected MIN:MAX:COUNT");
   const double lo = parse_number(parts[0], "--omega MIN"), hi = parse_number(parts[1], "--omega MAX");
+  if (!std::isfinite(lo) || !std::isfinite(hi))
+    throw std::invalid_argument("--omega = '" + text + "': MIN and MAX must be finite numbers");
   const double count = parse_number(parts[2], "--omega COUNT");
   if (!(count >= 1) || count != std::floor(count) || count > 1e8)
     throw std::invalid_argument("--omega COUNT = " + parts[2] + ": must be an integer in [1, 1e8]");

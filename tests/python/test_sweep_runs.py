@@ -276,6 +276,60 @@ def test_a_map_killed_or_stopped_within_a_row_and_resumed_equals_the_uninterrupt
         same(out, ref)
 
 
+def test_inputs_that_would_overrun_or_destroy_something_are_refused(tmp):
+    import h5py
+    import numpy as np
+    m4 = os.path.join(tmp, "m4.h5")
+    assert run(["modes", "--preset", "paper2007", "--modes", "4", "--out", m4]).returncode == 0
+    big = os.path.join(tmp, "m101.h5")  # a well-formed modal file of 101 modes per state: more than the kernel holds
+    with h5py.File(m4, "r") as src, h5py.File(big, "w") as dst:
+        for k, v in src.attrs.items():
+            dst.attrs[k] = v
+        dst.attrs["modes"] = 101
+
+        def copy(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                a = obj[()]
+                if name == "x":
+                    dst[name] = a
+                elif a.ndim == 2 and name == "T01":
+                    dst[name] = np.eye(101)
+                elif a.ndim == 2:
+                    dst[name] = np.resize(a, (101, a.shape[1]))
+                elif name.endswith("omega_rad_s") or name.endswith("omega_star"):
+                    dst[name] = a[0] * (1 + np.arange(101.0)) ** 2  # ascending, omega_star = omega_rad_s / omega_1
+                else:
+                    dst[name] = np.resize(a, 101)
+        src.visititems(copy)
+        w1 = float(src.attrs["omega1_rad_s"])
+        for st in ("state0", "state1"):
+            dst[st + "/omega_star"][...] = dst[st + "/omega_rad_s"][()] / w1
+    for cmd in (["sweep", "--omega", "1:2:3", "--transient", "2", "--record", "2"], ["trace", "--omega", "1.5"]):
+        r = run(cmd + ["--modal", big, "--out", os.path.join(tmp, "o.h5")])
+        assert r.returncode == 2 and "[1, 100]" in r.stderr, (cmd, r.returncode, r.stderr)
+    r = run(["sweep", "--preset", "paper2007", "--omega", "1:inf:3", "--out", os.path.join(tmp, "o.h5")])
+    assert r.returncode == 2 and "finite" in r.stderr, r.stderr
+    r = run(["sweep", "--preset", "paper2007", "--omega", "1:2:3", "--starts", "2", "--seed", "-1", "--out",
+             os.path.join(tmp, "o.h5")])
+    assert r.returncode == 2 and "--seed" in r.stderr, r.stderr
+    cfg = os.path.join(tmp, "c.toml")
+    with open(cfg, "w") as f:
+        f.write("[contact]\nk = 1.33e7\n")
+    before = digest([m4, cfg])
+    for cmd in (["sweep", "--modal", m4, "--omega", "1:2:3", "--out", m4],
+                ["sweep", "--config", cfg, "--omega", "1:2:3", "--out", cfg],
+                ["trace", "--modal", m4, "--omega", "1.5", "--out", m4],
+                ["modes", "--config", cfg, "--out", cfg]):
+        r = run(cmd)
+        assert r.returncode == 2 and "input" in r.stderr, (cmd, r.stderr)
+    assert digest([m4, cfg]) == before, "an input was changed"
+    fifo = os.path.join(tmp, "fifo.toml")
+    os.mkfifo(fifo)
+    for config in (tmp, fifo, "/dev/zero"):
+        r = run(["modes", "--config", config], timeout=20)
+        assert r.returncode == 2 and "regular file" in r.stderr, (config, r.stderr)
+
+
 def run_checks(checks):
     """Runs (name, function) pairs, printing PASS/FAIL each and the count line; exits 1 if any failed."""
     passed = failed = 0
