@@ -114,7 +114,8 @@ Command add_map_command(CLI::App& app) {
             check_output_is_no_input(opt->out, {{"--config", opt->params.config}, {"--modal", opt->run.modal_file}});
             spec.kernel = analysis_kernel(spec.kernel, opt->analysis);
             const size_t nx = x.values.size(), ny = y.values.size();
-            ModalSource src = opt->run.modal(p);
+            check_modal_overrides(opt->params, opt->run.modal_file);
+            ModalSource src = opt->run.modal(p, opt->params.modes.empty() ? 0 : p.modes);
             // Row r is a sweep of the x grid with row r's parameters (and, for a structural key, its own modes).
             auto row_job = [&](size_t r, ModalModel model) {
               SweepJob job;

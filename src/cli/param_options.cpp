@@ -40,4 +40,17 @@ void check_output_is_no_input(const std::string& out, const std::vector<std::pai
       throw UsageError("--out " + out + " is the " + option + " input; choose another output file");
 }
 
+void check_modal_overrides(const ParamOptions& params, const std::string& modal_file) {
+  if (modal_file.empty()) return;
+  for (const std::string& set : params.sets) {
+    const std::string key = set.substr(0, set.find('='));
+    const bool fixed = key.starts_with("beam1.") || key.starts_with("beam2.") || key.starts_with("body.") ||
+                       key == "contact.k" || key == "contact.kstar" || key == "contact.a" || key == "model.modes";
+    if (fixed)
+      throw UsageError("--set " + key + ": the --modal file " + modal_file +
+                       " fixes it (its modes were solved for its own structure and contact); solve the modes "
+                       "again with `vibrosweep modes`, or leave out --modal");
+  }
+}
+
 } // namespace vs::cli

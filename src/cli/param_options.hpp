@@ -27,6 +27,10 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// With a modal file: refuses --set of a key the file fixes (the structure, the contact stiffness and place, the mode
+/// count), which would otherwise be ignored; --modes N cuts the file's modes (RunOptions::modal).
+void check_modal_overrides(const ParamOptions& params, const std::string& modal_file);
+
 /// Refuses an output path that names one of the inputs (the same file by any path), before any work.
 void check_output_is_no_input(const std::string& out, const std::vector<std::pair<const char*, std::string>>& inputs);
 

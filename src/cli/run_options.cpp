@@ -4,6 +4,7 @@
 #include "io/modal_h5.hpp"
 #include "kernels/cuda_backend.hpp"
 #include "model/modes.hpp"
+#include "sweep/mode_selection.hpp"
 
 #include <cmath>
 
@@ -64,9 +65,14 @@ SweepSpec RunOptions::spec(bool allow_auto) const {
   return s;
 }
 
-ModalSource RunOptions::modal(const Params& p) const {
+ModalSource RunOptions::modal(const Params& p, int modes) const {
   if (modal_file.empty()) return {solve_modes(p).modal(), "exact"};
-  return {read_modal_h5(modal_file), modal_file};
+  ModalSource src{read_modal_h5(modal_file), modal_file};
+  if (modes > src.model.modes)
+    throw UsageError("--modes = " + std::to_string(modes) + ": the --modal file " + modal_file + " holds " +
+                     std::to_string(src.model.modes) + " modes per state");
+  if (modes > 0 && modes < src.model.modes) src.model = truncate_modes(src.model, modes);
+  return src;
 }
 
 Backend parse_backend(const std::string& name) {

@@ -27,7 +27,9 @@ struct RunOptions {
   /// Validated kernel settings; throws UsageError. With allow_auto, --precision auto is accepted (and gives Double:
   /// the caller chooses per block).
   SweepSpec spec(bool allow_auto = false) const;
-  ModalSource modal(const Params& p) const; ///< exact modes of p, or the --modal file
+  /// Exact modes of p, or the --modal file (cut to `modes` when a count was asked for: --modes N; more than the file
+  /// holds is a UsageError).
+  ModalSource modal(const Params& p, int modes = 0) const;
 };
 
 /// --backend cpu|cuda; UsageError for another name, a build without CUDA, or no usable CUDA device.

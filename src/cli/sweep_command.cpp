@@ -133,6 +133,7 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
     throw UsageError("--compress = " + std::to_string(o.compress) + ": must be in [0, 9]");
   check_writable(o.out);
   check_output_is_no_input(o.out, {{"--config", o.params.config}, {"--modal", o.run.modal_file}});
+  check_modal_overrides(o.params, o.run.modal_file);
   if (o.starts < 1 || o.starts > 4096)
     throw UsageError("--starts = " + std::to_string(o.starts) + ": must be in [1, 4096]");
   if (!(o.spread > 0 && o.spread <= 100)) throw UsageError("--spread must be in (0, 100]");
@@ -155,7 +156,7 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
   ModalSource src;
   ModeSelection modes_auto;
   if (!o.params.auto_modes())
-    src = o.run.modal(p);
+    src = o.run.modal(p, o.params.modes.empty() ? 0 : p.modes);
   else if (!choose_modes(o.run, p, spec.omega_star, spec, o.autos.modes, o.quiet, src, modes_auto))
     return 128 + stop_signal(); // interrupted in the pilot: nothing to keep
   for (double v : chain_values) job.chain_params.push_back(chain.key.empty() ? p : chain_params(p, chain, v));

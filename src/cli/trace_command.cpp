@@ -38,7 +38,8 @@ Command add_trace_command(CLI::App& app) {
             check_omega(opt->omega, "--omega");
             check_writable(opt->out);
             check_output_is_no_input(opt->out, {{"--config", opt->params.config}, {"--modal", opt->run.modal_file}});
-            const ModalSource src = run.modal(p);
+            check_modal_overrides(opt->params, run.modal_file);
+            const ModalSource src = run.modal(p, opt->params.modes.empty() ? 0 : p.modes);
             const LaneSpec lane = lanes_for(p, src.model.omega1, {opt->omega}).front();
             const auto t0 = std::chrono::steady_clock::now();
             const Trace tr = run_trace(src.model, lane, spec.kernel);

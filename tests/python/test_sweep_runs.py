@@ -323,6 +323,17 @@ def test_inputs_that_would_overrun_or_destroy_something_are_refused(tmp):
         r = run(cmd)
         assert r.returncode == 2 and "input" in r.stderr, (cmd, r.stderr)
     assert digest([m4, cfg]) == before, "an input was changed"
+    r = run(["sweep", "--modal", m4, "--set", "contact.k=2e7", "--omega", "1:2:3", "--out", os.path.join(tmp, "o.h5")])
+    assert r.returncode == 2 and "contact.k" in r.stderr and "--modal" in r.stderr, r.stderr
+    r = run(["sweep", "--modal", m4, "--modes", "6", "--omega", "1:2:3", "--out", os.path.join(tmp, "o.h5")])
+    assert r.returncode == 2 and "holds 4 modes" in r.stderr, r.stderr
+    cut, solved = os.path.join(tmp, "cut.h5"), os.path.join(tmp, "solved.h5")
+    grid = ["--omega", "1:2.5:17", "--transient", "20", "--record", "5"]
+    assert run(["sweep", "--modal", m4, "--modes", "2", "--out", cut] + grid).returncode == 0
+    assert run(["sweep", "--preset", "paper2007", "--modes", "2", "--out", solved] + grid).returncode == 0
+    with h5py.File(cut, "r") as a, h5py.File(solved, "r") as b:  # --modes 2 of a 4-mode file: the 2-mode model
+        assert a.attrs["modes"] == 2
+        assert np.allclose(a["impacts/impulse_star"][()], b["impacts/impulse_star"][()], rtol=1e-9, atol=0)
     fifo = os.path.join(tmp, "fifo.toml")
     os.mkfifo(fifo)
     for config in (tmp, fifo, "/dev/zero"):
