@@ -60,10 +60,12 @@ void all_lanes(const SweepJob& job, std::vector<LaneSpec>& lanes, std::vector<La
 LaneResults joined(const SweepJob& job, const MemoryStore& s) {
   LaneResults out;
   out.offsets.assign(1, 0);
+  KernelConfig kept = job.spec.kernel; // a part keeps no strobe ring (it served the analysis)
+  kept.strobe = 0;
   for (int64_t r = 0; r < job.rows(); ++r)
     for (const auto& [first, p] : s.parts)
       for (int64_t j = 0; j < p.columns.width(); ++j)
-        append_results(out, lane_of(p.lanes, r * p.columns.width() + j, job.model.modes, job.spec.kernel));
+        append_results(out, lane_of(p.lanes, r * p.columns.width() + j, job.model.modes, kept));
   return out;
 }
 

@@ -52,7 +52,8 @@ int64_t part_columns(const SweepJob& job) {
   // A GPU call should fill the device (1 GB of results, up to 2^20 lanes); a CPU part, 128 MB (up to 65536 lanes).
   const bool gpu = job.spec.backend == Backend::Cuda;
   const int64_t part_bytes = int64_t{gpu ? 1024 : 128} << 20, max_lanes = gpu ? int64_t{1} << 20 : 65536;
-  int64_t lanes = job.part_lanes > 0 ? job.part_lanes : std::clamp(part_bytes / lane_bytes(job), int64_t{64}, max_lanes);
+  int64_t lanes =
+      job.part_lanes > 0 ? job.part_lanes : std::clamp(part_bytes / lane_bytes(job), int64_t{64}, max_lanes);
   if (job.part_lanes <= 0 || job.auto_precision) lanes = std::max<int64_t>(64, lanes - lanes % 64); // whole blocks
   return std::max<int64_t>(1, lanes / std::max<int64_t>(1, job.rows()));
 }
@@ -115,8 +116,9 @@ PartResult run_continuation_part(const SweepJob& job, const ColumnRange& columns
   }
   if (job.analyze && steps > 0) {
     std::vector<LaneSpec> kept_lanes = permute(lanes, keep);
-    SweepResult kept{part.lanes, static_cast<int64_t>(keep.size()), true, 0};
+    SweepResult kept{std::move(part.lanes), static_cast<int64_t>(keep.size()), true, 0};
     part.analysis = analyze_lanes(job.model, kept_lanes, job.spec, kept, job.analysis);
+    part.lanes = std::move(kept.lanes);
   }
   return part;
 }
@@ -158,8 +160,9 @@ PartResult run_auto_precision_part(const SweepJob& job, const ColumnRange& colum
     p.blocks_forced += chosen && !sel.block_float[b]; // float by the samples, sent back by the float pass
   }
   if (job.analyze) {
-    const SweepResult kept{part.lanes, w, true, 0};
+    SweepResult kept{std::move(part.lanes), w, true, 0};
     part.analysis = analyze_lanes(job.model, permute(lanes, keep), job.spec, kept, job.analysis);
+    part.lanes = std::move(kept.lanes);
   }
   return part;
 }
@@ -206,8 +209,9 @@ PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::
   }
   if (job.analyze && cols > 0) {
     const std::vector<LaneSpec> run_lanes(kernel_lanes.begin(), kernel_lanes.begin() + cols * R);
-    const SweepResult ran{res.lanes, cols * R, true, 0};
+    SweepResult ran{std::move(res.lanes), cols * R, true, 0};
     const std::vector<LaneAnalysis> a = analyze_lanes(job.model, run_lanes, job.spec, ran, job.analysis);
+    res.lanes = std::move(ran.lanes);
     if (job.starts > 1) {
       std::vector<std::vector<int>> groups; // group (c, j): the starts of chain value c at column j
       const int C = static_cast<int>(job.chain_params.size()), K = job.starts;
@@ -223,6 +227,7 @@ PartResult run_part(const SweepJob& job, const ColumnRange& columns, const std::
     part.analysis = column_major ? permute(a, to_kernel) : a;
   }
   part.lanes = column_major ? reorder(res.lanes, to_kernel, N, job.spec.kernel) : std::move(res.lanes);
+  part.lanes.strobe = {}, part.lanes.strobe_state = {}, part.lanes.tangent = {}; // served the analysis; not kept
   return part;
 }
 
