@@ -303,7 +303,7 @@ void H5Writer::create_vector(const std::string& name, std::size_t length, const 
   const hsize_t n = length;
   Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
   if (!space.ok()) throw fail_hdf5(path_, obj, "cannot describe the dataset");
-  const Hid dcpl = creation_plist(path_, obj, layout, length, H5Type<T>::memory(), &fill);
+  const Hid dcpl = creation_plist(path_, obj, layout, length, H5Type<T>::memory(), fill == T{} ? nullptr : &fill);
   const Hid lcpl = intermediate_groups();
   Hid dset(H5Dcreate2(file(), obj.c_str(), H5Type<T>::stored(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
   if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
@@ -376,7 +376,7 @@ void H5Writer::create_matrix(const std::string& name, std::size_t rows, std::siz
   const hsize_t dims[2] = {rows, cols};
   Hid space(H5Screate_simple(2, dims, nullptr), H5Sclose);
   if (!space.ok()) throw fail_hdf5(path_, obj, "cannot describe the dataset");
-  const Hid dcpl = creation_plist(path_, obj, {}, rows * cols, H5Type<T>::memory(), &fill);
+  const Hid dcpl = creation_plist(path_, obj, {}, rows * cols, H5Type<T>::memory(), fill == T{} ? nullptr : &fill);
   const Hid lcpl = intermediate_groups();
   Hid dset(H5Dcreate2(file(), obj.c_str(), H5Type<T>::stored(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
   if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");

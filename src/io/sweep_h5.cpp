@@ -169,15 +169,20 @@ void write_sweep_part(const std::string& path, const SweepJob& job, const PartRe
   H5Writer w(path);
   const LaneResults& r = part.lanes;
   const auto& imp = r.impacts;
-  std::vector<double> t(imp.size()), I(imp.size()), d(imp.size());
-  for (size_t i = 0; i < imp.size(); ++i)
-    t[i] = imp[i].time_star, I[i] = imp[i].impulse_star, d[i] = imp[i].duration_star;
   const std::vector<double> omega(job.grid.begin() + part.columns.first, job.grid.begin() + part.columns.last);
   write_field(w, "/omega_star", omega);
   write_field(w, "/impacts/offsets", r.offsets);
-  write_field(w, kImpactArrays[0], t);
-  write_field(w, kImpactArrays[1], I);
-  write_field(w, kImpactArrays[2], d);
+  for (const char* name : kImpactArrays) w.create_vector<double>(name, imp.size());
+  std::vector<double> t, I, d; // in pieces: no full copy of the part's impacts
+  for (size_t from = 0; from < imp.size(); from += kCopyPiece) {
+    const size_t n = std::min(kCopyPiece, imp.size() - from);
+    t.resize(n), I.resize(n), d.resize(n);
+    for (size_t i = 0; i < n; ++i)
+      t[i] = imp[from + i].time_star, I[i] = imp[from + i].impulse_star, d[i] = imp[from + i].duration_star;
+    w.write_slab<double>(kImpactArrays[0], from, std::span<const double>(t));
+    w.write_slab<double>(kImpactArrays[1], from, std::span<const double>(I));
+    w.write_slab<double>(kImpactArrays[2], from, std::span<const double>(d));
+  }
   write_field(w, kStatusFields[0].name, r.status);
   write_field(w, kStatusFields[1].name, r.switches);
   if (job.analyze) {
