@@ -72,6 +72,15 @@ def main():
             same(out, ref)
         checks.append(("a killed MPI run resumed equals the serial run", killed_and_resumed))
 
+        def more_ranks_than_parts():
+            out = os.path.join(tmp, "one-part.h5")
+            one = JOB[:]
+            one[one.index("--part-lanes") + 1] = "1000000"  # a single part for three ranks
+            r = subprocess.run(mpirun(3, one + ["--out", out]), capture_output=True, text=True, env=ENV)
+            assert r.returncode == 0, r.stderr
+            same(out, ref)
+        checks.append(("more ranks than parts is no error", more_ranks_than_parts))
+
         def map_ranks():
             job = ["map", "--preset", "paper2007", "--x", "omega:1.8:3.2:157", "--y", "contact.k:5e6:4e7:5",
                    "--transient", "200", "--record", "20", "--threads", "1", "--quiet"]

@@ -171,6 +171,14 @@ def test_resume_refuses_what_it_cannot_continue(tmp, ref):
     same(out, ref)
     r = run(JOB + ["--out", out, "--resume"])  # complete: nothing left to resume
     assert r.returncode == 2 and "nothing to resume" in r.stderr, r.stderr
+    import h5py
+    alien = os.path.join(tmp, "alien.h5")  # an HDF5 file of another program where OUT would be
+    with h5py.File(alien, "w") as f:
+        f["data"] = [1.0, 2.0]
+    before = digest([alien])
+    r = run(JOB + ["--out", alien, "--resume"])
+    assert r.returncode == 2 and "not a sweep file" in r.stderr, r.stderr
+    assert digest([alien]) == before
 
 
 def test_resume_from_a_stopped_runs_file_when_its_parts_are_gone(tmp, ref):
