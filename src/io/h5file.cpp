@@ -241,23 +241,8 @@ void H5Writer::write_array(const std::string& name, std::span<const T> v, std::s
 }
 
 void H5Writer::write_strings(const std::string& name, const std::vector<std::string>& v) {
-  const std::string obj = absolute(name);
-  if (obj == "/") throw fail(path_, obj, "a dataset needs a name");
-  std::vector<const char*> ptrs;
-  for (const std::string& s : v) {
-    if (s.find('\0') != std::string::npos) throw fail(path_, obj, "a string contains a NUL character");
-    ptrs.push_back(s.c_str());
-  }
-  const hsize_t n = v.size();
-  Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, H5T_VARIABLE);
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  const Hid lcpl = intermediate_groups();
-  Hid dset(H5Dcreate2(file(), obj.c_str(), type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  if (!dset.ok()) throw fail_hdf5(path_, obj, "cannot create the dataset");
-  if (n > 0 && H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
-    throw fail_hdf5(path_, obj, "cannot write the dataset");
+  create_strings(name, v.size());
+  write_string_slab(name, 0, v);
 }
 
 void H5Writer::write_vector(const std::string& name, std::span<const double> v, const Chunking& layout) {

@@ -204,12 +204,17 @@ def test_resume_from_a_stopped_runs_file_when_its_parts_are_gone(tmp, ref):
     same(out, ref)
 
 
-def test_damaged_files_in_the_parts_directory(tmp, ref):
-    out = os.path.join(tmp, "damaged.h5")
+def killed_run(out, after):
+    """Starts the job writing `out` and SIGKILLs it `after` seconds later."""
     p = subprocess.Popen([CLI] + JOB + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    time.sleep(1.0)
+    time.sleep(after)
     p.kill()
     p.wait()
+
+
+def test_damaged_files_in_the_parts_directory(tmp, ref):
+    out = os.path.join(tmp, "damaged.h5")
+    killed_run(out, 1.0)
     parts = sorted(f for f in os.listdir(out + ".parts") if f.startswith("cols-"))
     if not parts:
         print("  no part finished before the kill")
@@ -220,10 +225,7 @@ def test_damaged_files_in_the_parts_directory(tmp, ref):
     assert r.returncode == 0, r.stderr
     assert parts[0] in r.stderr and "computed again" in r.stderr, r.stderr
     same(out, ref)
-    p = subprocess.Popen([CLI] + JOB + ["--out", out + "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    time.sleep(0.5)
-    p.kill()
-    p.wait()
+    killed_run(out + "2", 0.5)
     with open(out + "2.parts/job.h5", "r+b") as f:  # the run's description damaged: refused, nothing changed
         f.truncate(50)
     before = digest(tree(out + "2.parts"))
@@ -234,10 +236,7 @@ def test_damaged_files_in_the_parts_directory(tmp, ref):
 
 def test_a_snapshot_of_a_run_in_progress(tmp, ref):
     out = os.path.join(tmp, "snap.h5")
-    p = subprocess.Popen([CLI] + JOB + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    time.sleep(1.0)
-    p.kill()
-    p.wait()
+    killed_run(out, 1.0)
     snap = os.path.join(tmp, "snapshot.h5")
     r = run(["merge", out + ".parts", "--out", snap])
     assert r.returncode == 0, r.stderr
