@@ -32,8 +32,13 @@ SweepSpec RunOptions::spec(bool allow_auto) const {
   SweepSpec s;
   if (transient < 0 || transient > 100000000)
     throw UsageError("--transient = " + std::to_string(transient) + ": must be in [0, 1e8] periods");
-  if (record < 1 || record > 100000000)
-    throw UsageError("--record = " + std::to_string(record) + ": must be in [1, 1e8] periods");
+  // The kernel keeps room for 16 impacts per recorded period per lane of a block (24 bytes each; 16 lanes a block
+  // in float on AVX-512): 1e5 periods are 614 MB a thread.
+  if (record < 1 || record > 100000)
+    throw UsageError(
+        "--record = " + std::to_string(record) +
+        ": must be in [1, 1e5] periods (the kernel keeps room for 16 impacts per recorded period per lane: "
+        "more would exhaust memory)");
   if (steps < 4 || steps > 100000)
     throw UsageError("--steps-per-period = " + std::to_string(steps) + ": must be in [4, 100000]");
   if (threads < 0 || threads > 4096)

@@ -52,6 +52,12 @@ public:
     return v;
   }
 
+  double non_negative_attr(const std::string& name) const {
+    const double v = finite_attr(name);
+    if (!(v >= 0)) throw error("/", "attribute '" + name + "' = " + num(v) + " must be >= 0");
+    return v;
+  }
+
   void finite(const std::string& object, const std::vector<double>& v) const {
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!std::isfinite(v[i])) throw error(object, "value " + std::to_string(i) + " is not finite");
@@ -207,7 +213,7 @@ ModalModel read_modal_h5(const std::string& path) {
   m.omega1 = v.positive_attr("omega1_rad_s");
   m.k_b = v.positive_attr("k_b");
   m.L = v.positive_attr("L");
-  m.k = v.positive_attr("contact_k");
+  m.k = v.non_negative_attr("contact_k"); // as contact.k: 0 is a stop without stiffness
   m.c = v.finite_attr("contact_c");
   v.finite_attr("contact_d");
 

@@ -341,6 +341,15 @@ def test_inputs_that_would_overrun_or_destroy_something_are_refused(tmp):
     with h5py.File(cut, "r") as a, h5py.File(solved, "r") as b:  # --modes 2 of a 4-mode file: the 2-mode model
         assert a.attrs["modes"] == 2
         assert np.allclose(a["impacts/impulse_star"][()], b["impacts/impulse_star"][()], rtol=1e-9, atol=0)
+    for cmd in (["sweep", "--omega", "1:1:1"], ["trace", "--omega", "1"]):  # they aborted with std::bad_alloc
+        r = run(cmd + ["--preset", "paper2007", "--transient", "0", "--record", "100000000", "--out",
+                       os.path.join(tmp, "o.h5")])
+        assert r.returncode == 2 and "--record" in r.stderr and "1e5" in r.stderr, (cmd, r.returncode, r.stderr)
+    k0 = os.path.join(tmp, "k0.h5")  # a stop without stiffness is a valid parameter set: its modal file is read back
+    assert run(["modes", "--preset", "paper2007", "--set", "contact.k=0", "--out", k0]).returncode == 0
+    r = run(["sweep", "--modal", k0, "--omega", "1:2:3", "--transient", "2", "--record", "2", "--out",
+             os.path.join(tmp, "o.h5")])
+    assert r.returncode == 0, r.stderr
     fifo = os.path.join(tmp, "fifo.toml")
     os.mkfifo(fifo)
     for config in (tmp, fifo, "/dev/zero"):
