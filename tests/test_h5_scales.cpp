@@ -294,16 +294,19 @@ void expect_groups(const Scales& s, const std::string& path) {
   EXPECT_FALSE(attr(path, "/bands/label", "long_name").empty());
 }
 
+// Writes f's datasets, annotates them as the sweep writer does, and commits.
+void write_annotated(const std::string& path, const SweepFile& f) {
+  H5Writer w(path);
+  f.write(w);
+  annotate_sweep_scales(w, f.scales());
+  w.commit();
+}
+
 TEST_F(SweepScalesTest, OneRowUsesOmegaStarAsTheLaneCoordinate) {
   const std::string path = file("s1.h5");
   SweepFile f;
   f.precision = true;
-  {
-    H5Writer w(path);
-    f.write(w);
-    annotate_sweep_scales(w, f.scales());
-    w.commit();
-  }
+  write_annotated(path, f);
   const Scales s(path);
   EXPECT_EQ(s.unlabelled(), std::vector<std::string>{});
   EXPECT_TRUE(s.is_scale("/omega_star"));
@@ -333,12 +336,7 @@ TEST_F(SweepScalesTest, ManyRowsUseALaneDimension) {
   const std::string path = file("s4.h5");
   SweepFile f;
   f.rows = 4, f.chains = 2, f.multistart = true; // 2 chains x 2 starts
-  {
-    H5Writer w(path);
-    f.write(w);
-    annotate_sweep_scales(w, f.scales());
-    w.commit();
-  }
+  write_annotated(path, f);
   const Scales s(path);
   EXPECT_EQ(s.unlabelled(), std::vector<std::string>{});
   EXPECT_TRUE(s.is_scale("/lane"));
@@ -367,12 +365,7 @@ TEST_F(SweepScalesTest, ManyRowsWithTheFrequencyGridMakeItACoordinate) {
   const std::string path = file("sg.h5");
   SweepFile f;
   f.rows = 3, f.omega_per_lane = false, f.analysis = false;
-  {
-    H5Writer w(path);
-    f.write(w);
-    annotate_sweep_scales(w, f.scales());
-    w.commit();
-  }
+  write_annotated(path, f);
   const Scales s(path);
   EXPECT_EQ(s.unlabelled(), std::vector<std::string>{});
   EXPECT_TRUE(s.is_scale("/omega_star"));
