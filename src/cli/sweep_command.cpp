@@ -237,7 +237,7 @@ int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::stri
   if (r.complete) parts.remove();
   if (job.analyze && !quiet) std::fputs(band_report(r.bands, r.lanes / job.rows(), out, full_bands).c_str(), stdout);
   if (job.auto_precision && !quiet) print_precision_selection(read_precision_selection(H5Reader(out)));
-  if (job.analyze && job.spec.precision == Precision::Float && r.class_lanes[kLabelChaotic] && !quiet)
+  if (job.analyze && job.spec.precision == Precision::Float && r.class_lanes[kLabelChaotic]) // even with --quiet
     std::fprintf(stderr,
                  "vibrosweep: warning: %lld lanes are chaotic; in float their trajectories leave the double "
                  "ones after a few Lyapunov times, so impacts there are not reproducible: use "
