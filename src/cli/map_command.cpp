@@ -146,7 +146,7 @@ Command add_map_command(CLI::App& app) {
               if (!jobs[r]) jobs[r] = row_job(r, y.structural ? solve_modes(rows[r]).modal() : src.model);
               return *jobs[r];
             };
-            const int64_t part_width = part_columns(row_job(0, src.model));
+            const SweepJob row_shape = row_job(0, src.model); // the rows' kernel and grid: their parts
             if (world().rank != 0) { // an MPI worker: the cells rank 0 deals, into its parts directory
               if (const int status = share_status(0); status != 0) return status;
               install_stop_handlers();
@@ -170,17 +170,13 @@ Command add_map_command(CLI::App& app) {
             }
             share_status(0);
             MapPartsDir& parts = *dir;
-            std::vector<Ticket> plan;
-            int64_t done = 0;
-            for (size_t r = 0; r < ny; ++r) {
-              int64_t missing = 0;
-              for (const ColumnRange& gap : missing_columns({0, static_cast<int64_t>(nx)}, parts.row(r).finished()))
-                for (int64_t a = gap.first; a < gap.last; a += part_width) {
-                  plan.push_back({static_cast<int64_t>(r), {a, std::min(gap.last, a + part_width)}});
-                  missing += plan.back().columns.width();
-                }
-              done += static_cast<int64_t>(nx) - missing;
-            }
+            std::vector<Ticket> plan; // every row's missing columns, in parts as a sweep of the row cuts them
+            int64_t done = static_cast<int64_t>(nx * ny);
+            for (size_t r = 0; r < ny; ++r)
+              for (const ColumnRange& c : plan_parts(row_shape, parts.row(static_cast<int>(r)))) {
+                plan.push_back({static_cast<int64_t>(r), c});
+                done -= c.width();
+              }
             install_stop_handlers();
             ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
             const auto t0 = std::chrono::steady_clock::now();
@@ -202,14 +198,7 @@ Command add_map_command(CLI::App& app) {
             dealer.finish();
             const std::vector<double> busy_all = gather_on_root(busy);
             bar.finish();
-            auto prov = provenance(elapsed(), opt->resume);
-            prov.emplace_back("ranks", std::to_string(world().size));
-            std::string busy_text;
-            for (double b : busy_all) {
-              if (!busy_text.empty()) busy_text += ' ';
-              busy_text += std::to_string(b);
-            }
-            prov.emplace_back("rank_busy_seconds", busy_text);
+            const auto prov = provenance(elapsed(), opt->resume, busy_all);
             if (parts.merge_into(opt->out, prov)) {
               parts.remove();
               return 0;

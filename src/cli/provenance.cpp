@@ -39,7 +39,8 @@ const std::string& command_line() {
   return g_command_line;
 }
 
-std::vector<std::pair<std::string, std::string>> provenance(double seconds, bool resumed) {
+std::vector<std::pair<std::string, std::string>> provenance(double seconds, bool resumed,
+                                                            const std::vector<double>& rank_busy) {
   char host[256] = {};
   gethostname(host, sizeof host - 1);
   const std::time_t now = std::time(nullptr);
@@ -47,11 +48,21 @@ std::vector<std::pair<std::string, std::string>> provenance(double seconds, bool
   std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.3f", seconds);
-  return {{"command_line", g_command_line},
-          {"host", host},
-          {"finished_utc", when},
-          {"seconds", secs},
-          {"resumed", resumed ? "1" : "0"}};
+  std::vector<std::pair<std::string, std::string>> attrs = {{"command_line", g_command_line},
+                                                            {"host", host},
+                                                            {"finished_utc", when},
+                                                            {"seconds", secs},
+                                                            {"resumed", resumed ? "1" : "0"}};
+  if (!rank_busy.empty()) {
+    std::string busy;
+    for (double b : rank_busy) {
+      if (!busy.empty()) busy += ' ';
+      busy += std::to_string(b);
+    }
+    attrs.emplace_back("ranks", std::to_string(rank_busy.size()));
+    attrs.emplace_back("rank_busy_seconds", busy);
+  }
+  return attrs;
 }
 
 } // namespace vs::cli

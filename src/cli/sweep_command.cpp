@@ -225,14 +225,7 @@ int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::stri
   mo.columns = job.slice;
   mo.allow_gaps = true;
   mo.compress = compress;
-  mo.provenance = provenance(run.seconds, resume);
-  mo.provenance.emplace_back("ranks", std::to_string(world().size));
-  std::string busy_text;
-  for (double b : busy) {
-    if (!busy_text.empty()) busy_text += ' ';
-    busy_text += std::to_string(b);
-  }
-  mo.provenance.emplace_back("rank_busy_seconds", busy_text);
+  mo.provenance = provenance(run.seconds, resume, busy);
   const MergeResult r = parts.merge_into(out, mo);
   if (r.complete) parts.remove();
   if (job.analyze && !quiet) std::fputs(band_report(r.bands, r.lanes / job.rows(), out, full_bands).c_str(), stdout);

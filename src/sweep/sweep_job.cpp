@@ -28,7 +28,7 @@ bool visits_ascending(const SweepJob& job) {
   return (job.continuation == "up") == (grid_direction(job.grid) >= 0);
 }
 
-// Lanes [from, from + count) of a results set in the order given by `order` (indices into r), as a new set.
+// The lanes of a results set in the order given by `order` (indices into r), as a new set.
 LaneResults reorder(const LaneResults& r, const std::vector<int64_t>& order, int N, const KernelConfig& cfg) {
   LaneResults out;
   out.offsets.assign(1, 0);
