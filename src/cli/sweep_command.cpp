@@ -213,11 +213,10 @@ int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::stri
   ProgressBar bar(quiet, job.spec.kernel.transient + job.spec.kernel.record, "lane-periods");
   const ProgressFn progress = [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); };
   const std::vector<ColumnRange> plan = plan_parts(job, parts);
-  int64_t missing = 0;
-  for (const ColumnRange& c : plan) missing += c.width() * job.rows();
   const int64_t total = job.slice.width() * job.rows();
   PartDealer dealer(tickets(plan), job.rows(), !job.continuation.empty(), stop_requested());
-  const JobOutcome run = run_parts(job, parts, dealer, total, total - missing, stop_requested(), progress);
+  const JobOutcome run =
+      run_parts(job, parts, dealer, total, total - lanes_in(plan, job.rows()), stop_requested(), progress);
   dealer.finish();
   const std::vector<double> busy = gather_on_root(run.busy_seconds);
   bar.finish();

@@ -293,13 +293,17 @@ JobOutcome run_parts(const SweepJob& job, PartStore& store, PartSource& source, 
   return out;
 }
 
+int64_t lanes_in(const std::vector<ColumnRange>& plan, int64_t rows) {
+  int64_t lanes = 0;
+  for (const ColumnRange& c : plan) lanes += c.width() * rows;
+  return lanes;
+}
+
 JobOutcome run_job(const SweepJob& job, PartStore& store, const std::atomic<bool>& stop, const ProgressFn& progress) {
   const std::vector<ColumnRange> plan = plan_parts(job, store);
-  int64_t missing = 0;
-  for (const ColumnRange& c : plan) missing += c.width() * job.rows();
   const int64_t total = job.slice.width() * job.rows();
   PlanSource source(plan);
-  return run_parts(job, store, source, total, total - missing, stop, progress);
+  return run_parts(job, store, source, total, total - lanes_in(plan, job.rows()), stop, progress);
 }
 
 } // namespace vs

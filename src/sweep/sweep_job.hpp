@@ -105,6 +105,9 @@ public:
 /// The parts of job.slice that the store does not hold, in the order they must run (a continuation's visiting order).
 std::vector<ColumnRange> plan_parts(const SweepJob& job, const PartStore& store);
 
+/// The lanes of a plan's parts (rows lanes per column).
+int64_t lanes_in(const std::vector<ColumnRange>& plan, int64_t rows);
+
 /// The parts of a plan in order, in this process.
 class PlanSource : public PartSource {
 public:
