@@ -482,10 +482,8 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
     const EventLane<T> lv{km, b, l, W, n, ph.sin(k), ph.cos(k), ph.sin(k + 1), ph.cos(k + 1)};
     close_contact(lv, z.q[l], event_time(b, l, m, k, z.t[l], cfg), z.sp[l], z.cp[l], cfg);
   });
-  auto inv_norm2 = [&](int to) { return km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0); };
   const auto in1 = L::from_bits(st1), f0m = !in1;
   const B om = L::load(b.omega), sp = L::load(z.sp), cp = L::load(z.cp);
-  const B inv = xsimd::select(in1, B(inv_norm2(0)), B(inv_norm2(1)));
   for (int i = 0; i < n; ++i) { // eta, eta' in the state switched from, into (ax, av)
     const size_t at = static_cast<size_t>(i) * W;
     const B P = L::pick(in1, b.P, at), Q = L::pick(in1, b.Q, at);
@@ -494,8 +492,7 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
   }
   const int dirs[2] = {std::popcount(sw & ~st1), std::popcount(sw & st1)}; // switching from state 0, from state 1
   // T01 (from 0) or T10 = T01^T (from 1) into (rx, rv), free once read above (not into (ex, ev): they hold the step
-  // ends of lanes that completed in this round), and the map's sums.
-  B r(T(0)), rv(T(0)), gd(T(0));
+  // ends of lanes that completed in this round).
   for (int p = 0; p < n; ++p) {
     B e(T(0)), ed(T(0));
     for (int q = 0; q < n; ++q) {
@@ -507,21 +504,12 @@ void switch_lanes(const ModalView<T>& km, const LaneView<T>& b, const BatchEvent
     }
     L::store(z.rx + static_cast<size_t>(p) * W, e);
     L::store(z.rv + static_cast<size_t>(p) * W, ed);
-    const B psi_to = xsimd::select(f0m, B(km.psi(1, p)), B(km.psi(0, p)));
-    r += psi_to * e;
-    rv += psi_to * ed;
-    gd += xsimd::select(f0m, B(km.psi(0, p)), B(km.psi(1, p))) * L::load(z.av + static_cast<size_t>(p) * W);
   }
-  const B c = L::load(b.g0[0]); // g0 of S0 is the clearance
   for (int i = 0; i < n; ++i) { // homogeneous coordinates in the state switched to, into the origin
     const size_t at = static_cast<size_t>(i) * W;
-    const B psi_to = xsimd::select(f0m, B(km.psi(1, i)), B(km.psi(0, i)));
-    B en = L::load(z.rx + at) - r * inv * psi_to;
-    const B edn = L::load(z.rv + at) - (rv - gd) * inv * psi_to;
-    en -= c * inv * psi_to;
     const B P = L::pick(f0m, b.P, at), Q = L::pick(f0m, b.Q, at);
-    L::store(z.ox + at, en - (P * sp + Q * cp + L::pick(f0m, b.eta_c, at)));
-    L::store(z.ov + at, edn - om * (P * cp - Q * sp));
+    L::store(z.ox + at, L::load(z.rx + at) - (P * sp + Q * cp + L::pick(f0m, b.eta_c, at)));
+    L::store(z.ov + at, L::load(z.rv + at) - om * (P * cp - Q * sp));
   }
   L::store(z.os, xsimd::select(L::from_bits(sw), L::load(z.t), L::load(z.os)));
   for_each_lane(sw, [&](int l) { ++b.switches[l]; });
@@ -596,8 +584,10 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   while (search != 0) {
     M is_root, is_clear; // classify every lane's interval; the searching lanes act on it
     classify_slots<T, Arch>(b, S::load(tk.f0), S::load(tk.f1), L::from_bits(search), is_root, is_clear);
-    uint32_t roots = L::bits(is_root) & search;
-    const uint32_t clears = L::bits(is_clear) & search & ~roots, splits = search & ~roots & ~clears;
+    // Origins beyond the level (beyond_level) carry on in the per-lane code, as intervals to bisect do.
+    const uint32_t beyond = search & L::bits(L::load(tk.f0.f) > L::load(b.noise));
+    uint32_t roots = L::bits(is_root) & search & ~beyond;
+    const uint32_t clears = L::bits(is_clear) & search & ~roots & ~beyond, splits = search & ~roots & ~clears;
     const uint32_t storms = roots & L::bits(L::load(tk.events) == B(T(kMaxEventsPerStep)));
     roots &= ~storms;
     for_each_lane(storms, [&](int l) { b.status[l] = kLaneEventStorm; });
@@ -656,8 +646,7 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
     L::store(z.t, xsimd::select(started, h, L::load(z.os)));
     SampleRows<T, W> origin; // f at the switch, with the step end after it
     evaluate_lanes<T, Arch, true>(b, z, ox, ov, roots, sk, ck, in1, &origin);
-    S at_switch{L::load(z.os), zero, L::load(origin.d), L::load(origin.dd)}; // g = 0 at a switch by construction
-    at_switch.store(tk.f0, started);
+    S{L::load(z.os), L::load(origin.f), L::load(origin.d), L::load(origin.dd)}.store(tk.f0, started); // at the switch
     for (size_t i = 0; i < nw; i += W) {
       L::store(z.ex + i, xsimd::select(started, L::load(z.ax + i), L::load(ex + i)));
       L::store(z.ev + i, xsimd::select(started, L::load(z.av + i), L::load(ev + i)));

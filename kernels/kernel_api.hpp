@@ -56,7 +56,7 @@ enum LaneStatus : int32_t {
   kLaneOk = 0,
   kLaneNonFinite = 1,      ///< the state became NaN or infinite
   kLaneImpactOverflow = 2, ///< more impacts than max_impacts_per_period * record
-  kLaneEventStorm = 3,     ///< more than 64 switches, or 4096 bisections unresolved, inside one step (chatter)
+  kLaneEventStorm = 3,     ///< more than 1024 switches, or 4096 bisections unresolved, inside one step (chatter)
   kLaneNotRun = 4,         ///< the run was interrupted before this lane was computed
   kLaneDiverged = 5,       ///< the state grew beyond 1e6 times the linear response: the switch maps pumped energy in
 };

@@ -8,14 +8,11 @@ template <class T> KernelModel<T> make_kernel_model(const ModalModel& m) {
   km.n = m.modes;
   km.t01.resize(static_cast<size_t>(m.modes) * m.modes);
   for (int s = 0; s < 2; ++s) {
-    double norm2 = 0;
     for (int i = 0; i < km.n; ++i) {
       km.w[s].push_back(static_cast<T>(m.state[s].omega[i] / m.omega1));
       km.psi[s].push_back(static_cast<T>(m.state[s].psi[i]));
       km.gamma[s].push_back(static_cast<T>(m.state[s].gamma[i]));
-      norm2 += m.state[s].psi[i] * m.state[s].psi[i];
     }
-    km.psi_norm2[s] = static_cast<T>(norm2);
   }
   for (int p = 0; p < km.n; ++p)
     for (int q = 0; q < km.n; ++q) km.t01[p * km.n + q] = static_cast<T>(m.T01(p, q));

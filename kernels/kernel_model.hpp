@@ -16,15 +16,13 @@ template <class T> struct KernelModel {
   int n = 0;
   std::vector<T> w[2], psi[2], gamma[2];
   std::vector<T> t01;       ///< t01[p * n + q] = T01(p, q)
-  T psi_norm2[2] = {0, 0};  ///< psi . psi per state
   double force_scale = 0;   ///< 1 / omega1^2: modal force per unit Gamma * accel in tau units
   double k = 0;             ///< contact stiffness (N/m)
   double impulse_scale = 0; ///< k / (k_b L): I* = -impulse_scale * Int g dtau
 
   /// Raw-pointer view for the shared per-lane code.
   ModalView<T> view() const {
-    return {n,          {w[0].data(), w[1].data()},   {psi[0].data(), psi[1].data()},
-            t01.data(), {psi_norm2[0], psi_norm2[1]}, impulse_scale};
+    return {n, {w[0].data(), w[1].data()}, {psi[0].data(), psi[1].data()}, t01.data(), impulse_scale};
   }
 };
 

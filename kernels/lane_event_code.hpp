@@ -17,7 +17,7 @@ namespace vs::kernel {
 
 namespace detail {
 
-inline constexpr int kMaxEventsPerStep = 64;
+inline constexpr int kMaxEventsPerStep = 1024;
 inline constexpr int kStackDepth = 64;
 inline constexpr int kMaxBisections = 4096; ///< exact evaluations one step's crossing search may spend
 
@@ -47,11 +47,17 @@ template <class T> struct EventLane {
   const ModalView<T>& km;
   const LaneView<T>& b;
   int l, W, n;
-  T sk, ck;   ///< excitation phase at the step start
-  T sk1, ck1; ///< excitation phase at the step end
+  T sk, ck;    ///< excitation phase at the step start
+  T sk1, ck1;  ///< excitation phase at the step end
+  T sense = 1; ///< -1: the samples are of -f (the search for f's way back below zero)
 
   VS_HD int st() const { return b.state[l]; }
-  VS_HD T sigma() const { return b.sigma_cur[l]; }
+  VS_HD T sigma() const { return sense * b.sigma_cur[l]; }
+  VS_HD EventLane reversed() const {
+    EventLane r = *this;
+    r.sense = -sense;
+    return r;
+  }
 
   // f and f' at the origin's own time (no propagation).
   VS_HD Sample<T> at_origin(const LaneState<T>& o) const {
@@ -354,7 +360,8 @@ template <class T> VS_HD T contact_q(const EventLane<T>& lv, const LaneState<T>&
 }
 
 // The release of lane l at time tau (excitation phase sp, cp), q_out = contact_q there: records the contact that
-// began at tau_in (start, impulse, duration) if it began in the record.
+// began at tau_in (start, impulse, duration) if it began in the record and lasted (one that ended at its start did
+// not hold: beyond_level).
 template <class T>
 VS_HD void close_contact(const EventLane<T>& lv, T q_out, double tau, T sp, T cp, const KernelConfig& cfg) {
   const LaneView<T>& b = lv.b;
@@ -364,7 +371,7 @@ VS_HD void close_contact(const EventLane<T>& lv, T q_out, double tau, T sp, T cp
   const double integral =
       -static_cast<double>(q_out - b.q_in[l]) + static_cast<double>(b.gs[1][l] * (b.cos_in[l] - cp) / om) +
       static_cast<double>(b.gc[1][l] * (sp - b.sin_in[l]) / om) + static_cast<double>(b.g0[1][l]) * dur;
-  if (b.period_in[l] >= cfg.transient) {
+  if (b.period_in[l] >= cfg.transient && dur > 0) {
     if (b.count[l] < b.capacity)
       b.impacts[static_cast<size_t>(l) * b.capacity + b.count[l]++] = {b.tau_in[l], -lv.km.impulse_scale * integral,
                                                                        dur};
@@ -387,7 +394,7 @@ template <class T> VS_HD double event_time(const LaneView<T>& b, int l, int m, i
   return (static_cast<double>(m) * cfg.steps_per_period + k) * b.h_exact[l] + static_cast<double>(s);
 }
 
-// Switches lane l at the origin's time through T01 or T10, keeping g = 0 and g' continuous; records the impact.
+// Switches lane l at the origin's time through T01 or T10 (eta+ = T eta-, eta'+ = T eta'-); records the impact.
 // (GCC, inlining it into some callers, loses track of the mode loops filling eta, etad and acc_old.)
 #if defined(__GNUC__) && !defined(__CUDACC__)
 #pragma GCC diagnostic push
@@ -409,12 +416,8 @@ VS_HD void switch_state(const EventLane<T>& lv, LaneState<T>& o, int m, int k, c
     etad[i] = o.v[i] + om * (b.P[from][at] * cp - b.Q[from][at] * sp);
     gd_old += km.psi(from, i) * etad[i];
   }
-  // Linear part of the switch map R: d eta+ = P T d eta-, d eta'+ = P T d eta'- + psi_to (psi_from . d eta'-) /
-  // |psi_to|^2, with P the projection that removes psi_to; the map itself adds the affine parts that set g = 0, g' =
-  // g'-.
-  const T inv = km.psi_norm2[to] > 0 ? 1 / km.psi_norm2[to] : T(0);
+  // The switch map: T01 from state 0, T10 = T01^T from state 1, on displacements and velocities alike.
   auto map = [&](const T* a, const T* ad, T* out, T* outd) {
-    T r = 0, rv = 0, gd = 0;
     for (int p = 0; p < n; ++p) {
       T e = 0, ed = 0;
       for (int q = 0; q < n; ++q) {
@@ -423,11 +426,7 @@ VS_HD void switch_state(const EventLane<T>& lv, LaneState<T>& o, int m, int k, c
         ed += t * ad[q];
       }
       out[p] = e, outd[p] = ed;
-      r += km.psi(to, p) * e;
-      rv += km.psi(to, p) * ed;
-      gd += km.psi(from, p) * ad[p];
     }
-    for (int i = 0; i < n; ++i) out[i] -= r * inv * km.psi(to, i), outd[i] -= (rv - gd) * inv * km.psi(to, i);
   };
   // Vector field (eta', eta'') of a state at this instant.
   auto field = [&](int s, const T* e, const T* ed, T* acc) {
@@ -439,9 +438,7 @@ VS_HD void switch_state(const EventLane<T>& lv, LaneState<T>& o, int m, int k, c
   };
   T eta_new[kMaxModes], etad_new[kMaxModes];
   map(eta, etad, eta_new, etad_new);
-  const T c = b.g0[0][l]; // g0 of S0 is the clearance
-  for (int i = 0; i < n; ++i) eta_new[i] -= c * inv * km.psi(to, i);
-  if (b.nt > 0) { // saltation: d z+ = R d z- + (R F- - F+) dt, dt = -(psi_from . d eta-) / g'-
+  if (b.nt > 0) { // saltation: d z+ = T d z- + (T F- - F+) dt, dt = -(psi_from . d eta-) / g'-
     T acc_old[kMaxModes], rf[kMaxModes], rfd[kMaxModes], acc_new[kMaxModes], mx[kMaxModes], mv[kMaxModes];
     field(from, eta, etad, acc_old);
     map(etad, acc_old, rf, rfd);
@@ -519,14 +516,31 @@ template <class T> VS_HD bool grazing_turn(Sample<T> f0, Sample<T> f1, int m, co
   return m >= cfg.transient && f0.d > 0 && f1.d < 0;
 }
 
+// Whether f at an origin lies beyond the switching level by more than the resolution: after a switch, the switch
+// map's residual (of the truncation's size, either sign). The state holds while f moves back; the next switch is then
+// an upward crossing after f has come back below zero. Where f moves on beyond instead (moves_on at the origin, or a
+// turning point before the level), the state did not hold: it switches there.
+template <class T> VS_HD bool beyond_level(const LaneView<T>& b, int l, const Sample<T>& f0) {
+  return f0.f > b.noise[l];
+}
+
+// Whether f, beyond the level at an origin, moves on beyond it: f' >= 0 and either f'' >= 0 or a rise before f turns
+// back (f'^2 / 2|f''|) above the resolution. A rise below it (a grazing switch, where the map's residual in f' is all
+// there is of f') is no motion: without the bound, the two states of such a switch would each send the lane back.
+template <class T> VS_HD bool moves_on(const LaneView<T>& b, int l, const Sample<T>& f0) {
+  if (f0.d < 0) return false;
+  return f0.dd >= 0 || f0.d * f0.d > 2 * -f0.dd * b.noise[l];
+}
+
 // The checks at the end of lane l's event step once no crossing is left in (o.s, h]: a non-finite step end, and the
-// grazing approach (o is read only at a grazing turn).
+// grazing approach from an origin below the level (o is read only at a grazing turn).
 template <class T>
 VS_HD void check_lane_step_end(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> f0, Sample<T> f1, int m,
                                const KernelConfig& cfg) {
   const LaneView<T>& b = lv.b;
   if (!std::isfinite(f1.f)) b.status[lv.l] = kLaneNonFinite;
-  if (grazing_turn(f0, f1, m, cfg)) b.approach[lv.l] = std::min(b.approach[lv.l], -turning_max(lv, o, f0, f1));
+  if (grazing_turn(f0, f1, m, cfg) && !beyond_level(b, lv.l, f0))
+    b.approach[lv.l] = std::min(b.approach[lv.l], -turning_max(lv, o, f0, f1));
 }
 
 // The end of lane l's event step once no crossing is left in (o.s, h]: check_lane_step_end, and the step-end state
@@ -553,28 +567,75 @@ VS_HD void complete_lane_step(const EventLane<T>& lv, const LaneState<T>& o, con
   b.fprev[l] = f1.f;
 }
 
-// Lane l's event loop from origin o (f0 there) to the step end (state `end`, f1 there), `events` switches into the
-// step: finds each next crossing, switches, and completes the step (see handle_lane_step).
+// The turning point of f in (a, b) where f' rises through zero (f' < 0 at a, >= 0 at b), within tol, by Newton on
+// f' (with f'') safeguarded by bisection of the bracket; its state goes to `at`.
+template <class T>
+VS_HD void locate_turn(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> a, Sample<T> b, T tol,
+                       LaneState<T>& at) {
+  T t = a.s - a.d * (b.s - a.s) / (b.d - a.d);
+  for (int it = 0; it < 100; ++it) {
+    if (!(t > a.s && t < b.s)) t = a.s + (b.s - a.s) / 2;
+    const Sample<T> p = lv.evaluate(o, t, &at);
+    (p.d < 0 ? a : b) = p;
+    const T next = p.dd > 0 ? t - p.d / p.dd : a.s + (b.s - a.s) / 2;
+    if (std::abs(next - t) <= tol || b.s - a.s <= tol) return;
+    t = next;
+  }
+}
+
+// -f and its derivatives.
+template <class T> VS_HD Sample<T> negated(const Sample<T>& a) {
+  return {a.s, -a.f, -a.d, -a.dd};
+}
+
+/// What lane l's event loop does next from its origin.
+enum class NextEvent { None, Switch, SwitchAtOrigin, Level, Storm };
+
+// The next event of lane l in (o.s, h] from origin o (f0 there; f1 at the step end): a switch at the first upward
+// crossing; from an origin beyond the level (beyond_level), the return to the level (a crossing of -f), or a switch at
+// the origin or at the turning point where f moves on beyond. The event's state goes to `at`.
+template <class T>
+VS_HD NextEvent next_event(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> f0, Sample<T> f1,
+                           LaneState<T>& at) {
+  T te;
+  if (!beyond_level(lv.b, lv.l, f0)) {
+    const Crossing c = first_crossing(lv, o, f0, f1, te, at);
+    return c == Crossing::None ? NextEvent::None : c == Crossing::Found ? NextEvent::Switch : NextEvent::Storm;
+  }
+  if (moves_on(lv.b, lv.l, f0)) return NextEvent::SwitchAtOrigin;
+  const EventLane<T> down = lv.reversed();
+  const Crossing c = first_crossing(down, o, negated(f0), negated(f1), te, at);
+  if (c == Crossing::Unresolved) return NextEvent::Storm;
+  if (c == Crossing::Found) return NextEvent::Level;
+  if (f1.d < 0) return NextEvent::None; // still moving back at the step end
+  locate_turn(lv, o, f0, f1, search_limits(lv.b, lv.l).tol, at);
+  return NextEvent::Switch;
+}
+
+// Lane l's event loop from origin o (f0 there) to the step end (state `end`, f1 there), `events` events into the
+// step: finds each next event (next_event), switches or moves the origin to the level, and completes the step (see
+// handle_lane_step).
 template <class T>
 VS_HD void resume_lane_step(const EventLane<T>& lv, LaneState<T>& o, LaneState<T>& end, Sample<T> f0, Sample<T> f1,
                             bool moved, int events, int m, int k, bool flip, const KernelConfig& cfg) {
   const LaneView<T>& b = lv.b;
   const int l = lv.l, n = lv.n;
   for (;; ++events) {
-    T te;
     LaneState<T> at;
-    const Crossing c = first_crossing(lv, o, f0, f1, te, at);
-    if (c == Crossing::None) break;
-    if (events == kMaxEventsPerStep || c == Crossing::Unresolved) {
+    const NextEvent e = next_event(lv, o, f0, f1, at);
+    if (e == NextEvent::None) break;
+    if (events == kMaxEventsPerStep || e == NextEvent::Storm) {
       b.status[l] = kLaneEventStorm;
       return;
     }
-    for (int i = 0; i < n; ++i) o.x[i] = at.x[i], o.v[i] = at.v[i];
-    o.s = at.s, o.sp = at.sp, o.cp = at.cp;
-    propagate_tangents(b, at);
-    switch_state(lv, o, m, k, cfg);
+    if (e != NextEvent::SwitchAtOrigin) {
+      for (int i = 0; i < n; ++i) o.x[i] = at.x[i], o.v[i] = at.v[i];
+      o.s = at.s, o.sp = at.sp, o.cp = at.cp;
+      propagate_tangents(b, at);
+    }
+    if (e != NextEvent::Level) switch_state(lv, o, m, k, cfg);
     f0 = lv.at_origin(o);
-    f0.f = 0; // g = 0 at a switch by construction; drop the rounding residual
+    if (e == NextEvent::Level) f0.f = std::min(f0.f, T(0)); // back at the level: its rounding residual is no crossing
     f1 = lv.evaluate(o, b.h[l], &end);
     moved = true;
   }

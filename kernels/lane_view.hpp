@@ -14,7 +14,6 @@ template <class T> struct ModalView {
   const T* w_[2] = {nullptr, nullptr};
   const T* psi_[2] = {nullptr, nullptr};
   const T* t01_ = nullptr; ///< row-major n x n
-  T psi_norm2[2] = {0, 0};
   double impulse_scale = 0;
 
   VS_HD T w(int s, int i) const { return ro_load(w_[s] + i); }          ///< omega_i / omega_1 in state s

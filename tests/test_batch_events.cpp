@@ -24,23 +24,22 @@ namespace vs::test {
 namespace {
 
 // 43 lanes (no multiple of any batch width): omega* over [0.5, 3.5] cycling a touching, open and preloaded gap, and
-// 7 lanes just below the paper set's grazing frequency (2.3912772, tests/test_fail_grazing.cpp).
+// 7 lanes just below the paper set's grazing frequency (2.3912714, tests/test_fail_grazing.cpp).
 std::vector<LaneSpec> event_lanes(const ModalModel& m) {
   std::vector<LaneSpec> lanes;
   for (int l = 0; l < 36; ++l) {
     const double omega = 0.5 + 3.0 * l / 35, amp = free_gap_amplitude(m, omega, 9.81, 0.01);
     lanes.push_back(LaneSpec{.omega_star = omega, .c = (l % 3 == 0 ? 0.0 : (l % 3 == 1 ? 0.2 : -0.2)) * amp});
   }
-  for (int l = 0; l < 7; ++l) lanes.push_back(LaneSpec{.omega_star = 2.3912772016 - std::pow(10.0, -3.0 - l)});
+  for (int l = 0; l < 7; ++l) lanes.push_back(LaneSpec{.omega_star = 2.3912714477 - std::pow(10.0, -3.0 - l)});
   return lanes;
 }
 
 // Whole runs with the batch handler (which must have run) and with the per-lane one on every SIMD target and
 // precision, compared bit for bit: `lanes` of `p` over transient + record periods, at most `per_period` impacts
 // recorded per period, `steps` steps per period. Returns how many lanes of the last run ended with `status`.
-int expect_batch_equals_per_lane(const Params& p, const std::vector<LaneSpec>& lanes, int transient, int record,
+int expect_batch_equals_per_lane(const ModalModel& m, const std::vector<LaneSpec>& lanes, int transient, int record,
                                  int per_period = 16, int32_t status = kLaneOk, int steps = 32) {
-  const ModalModel m = solve_modes(p).modal();
   int with_status = 0;
   for (Target t : available_targets()) {
     if (t == Target::Scalar) continue;
@@ -71,11 +70,11 @@ int expect_batch_equals_per_lane(const Params& p, const std::vector<LaneSpec>& l
 
 TEST(BatchEvents, EqualThePerLaneHandlerOnEveryTarget) {
   const ModalModel m = solve_modes(paper2007()).modal();
-  expect_batch_equals_per_lane(paper2007(), event_lanes(m), 150, 30);
+  expect_batch_equals_per_lane(m, event_lanes(m), 150, 30);
 }
 
-// One and two modes per state (the shortest mode loops), and a stiff stop at N = 8 where the T-map cycle pumps
-// energy in and lanes end as diverged (status 5), and a recording capacity of one impact per period (overflow).
+// One and two modes per state (the shortest mode loops), a stiff stop at N = 8 with switch maps scaled to gain energy
+// (T01 x 1.25), where lanes end as diverged (status 5), and a recording capacity of one impact per period (overflow).
 TEST(BatchEvents, EqualThePerLaneHandlerAtEdges) {
   for (int modes : {1, 2}) {
     SCOPED_TRACE(testing::Message() << "modes " << modes);
@@ -83,10 +82,12 @@ TEST(BatchEvents, EqualThePerLaneHandlerAtEdges) {
     p.modes = modes;
     std::vector<LaneSpec> lanes;
     for (int l = 0; l < 29; ++l) lanes.push_back(LaneSpec{.omega_star = 0.5 + 3.0 * l / 28});
-    expect_batch_equals_per_lane(p, lanes, 80, 20);
+    expect_batch_equals_per_lane(solve_modes(p).modal(), lanes, 80, 20);
   }
-  Params stiff = paper2007();
-  stiff.contact.k = 1e10;
+  Params stiff_params = paper2007();
+  stiff_params.contact.k = 1e10;
+  ModalModel stiff = solve_modes(stiff_params).modal();
+  stiff.T01 *= 1.25;
   std::vector<LaneSpec> lanes;
   for (int l = 0; l < 21; ++l) lanes.push_back(LaneSpec{.omega_star = 0.5 + 3.0 * l / 20});
   {
@@ -95,7 +96,7 @@ TEST(BatchEvents, EqualThePerLaneHandlerAtEdges) {
   }
   SCOPED_TRACE("overflow");
   const ModalModel m = solve_modes(paper2007()).modal();
-  EXPECT_GT(expect_batch_equals_per_lane(paper2007(), event_lanes(m), 40, 20, 1, kLaneImpactOverflow), 0);
+  EXPECT_GT(expect_batch_equals_per_lane(m, event_lanes(m), 40, 20, 1, kLaneImpactOverflow), 0);
 }
 
 // A second switch in one step of a block (rare: the interval after a contact's start holds its end and passes the
@@ -108,7 +109,7 @@ TEST(BatchEvents, EqualThePerLaneHandlerAtASecondSwitchInAStep) {
   p.contact.k = 1e9;
   std::vector<LaneSpec> lanes;
   for (int l = 0; l < 512; ++l) lanes.push_back(LaneSpec{.omega_star = 0.5 + 3.0 * l / 511});
-  expect_batch_equals_per_lane(p, lanes, 10, 10, 16, kLaneOk, 64);
+  expect_batch_equals_per_lane(solve_modes(p).modal(), lanes, 10, 10, 16, kLaneOk, 64);
 }
 
 // A grid of models and grids: N = 2 .. 8, k = 1e5 .. 1e10 N/m, 16 .. 64 steps per period, 97 lanes over [0.5, 3.5],
@@ -124,7 +125,7 @@ TEST(BatchEvents, EqualThePerLaneHandlerOverAGridOfModels) {
         Params p = paper2007();
         p.modes = modes;
         p.contact.k = k;
-        expect_batch_equals_per_lane(p, lanes, 20, 10, 16, kLaneOk, steps);
+        expect_batch_equals_per_lane(solve_modes(p).modal(), lanes, 20, 10, 16, kLaneOk, steps);
       }
 }
 

@@ -22,7 +22,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kTransient = 400, kRecord = 20;
 // Grazing frequency of the paper set (N = 8) at this transient, bisected by vibrosweep_failstudy on the long double
 // reference path: two contacts per cycle below, one above. The test checks the lanes below it do graze.
-constexpr double kGrazeOmega = 2.3912772016;
+constexpr double kGrazeOmega = 2.3912714477;
 
 // 13 lanes at omega_g - d, d = 1e-3 .. 1e-8 (geometric): separations from a tenth of a period down to ~1e-5 of one.
 std::vector<LaneSpec> grazing_lanes() {

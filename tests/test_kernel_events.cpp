@@ -242,10 +242,16 @@ TEST(KernelEventsGrazing, SubStepPenetrationIsRecorded) {
       for (int j = 0; j * gz.h <= gz.t_end; ++j) step_end_min = std::min(step_end_min, gap(j * gz.h)[0] + gz.c_below);
       ASSERT_GT(step_end_min, 0);
       EXPECT_EQ(std::floor(gz.t_in / gz.h), std::floor(gz.t_out / gz.h)) << "the dip straddles a step end";
-      // The kernel: start at t_in (measured within 8e-12 of a period), duration within 10% of the S0 estimate
-      // (measured 0.1-0.3% short: the T-map changes g'' slightly at entry) and under one step, positive
-      // impulse. On a SIMD target the grazing lane shares its batch with lanes that miss by as much (and must
-      // stay free).
+      // The kernel: start at t_in (measured within 8e-12 of a period), duration under one step, and duration and
+      // impulse those of the odeint oracle where its step-end sign checks see the contact (depth 1e-6; the plain
+      // switch map leaves a gap residual of the truncation's size, so the contact is shorter than the S0 dip and
+      // its impulse can take either sign). On a SIMD target the grazing lane shares its batch with lanes that miss
+      // by as much (and must stay free).
+      const std::vector<ImpactRecord> oracle = odeint_impacts(m, LaneSpec{.omega_star = omega, .c = gz.c_below}, 0,
+                                                              20, 1e-12);
+      if (depth >= 1e-6) {
+        ASSERT_EQ(oracle.size(), 1u);
+      }
       for (Target t : {Target::Scalar, Target::Best}) {
         SCOPED_TRACE(target_name(t));
         std::vector<LaneSpec> lanes = batch_of(t, LaneSpec{.omega_star = omega, .c = gz.c_above});
@@ -258,8 +264,10 @@ TEST(KernelEventsGrazing, SubStepPenetrationIsRecorded) {
         EXPECT_NEAR(imp[0].time_star, gz.t_in, 1e-10 * gz.period);
         EXPECT_GT(imp[0].duration_star, 0);
         EXPECT_LT(imp[0].duration_star, gz.h);
-        EXPECT_NEAR(imp[0].duration_star, gz.t_out - gz.t_in, 0.1 * (gz.t_out - gz.t_in));
-        EXPECT_GT(imp[0].impulse_star, 0);
+        if (!oracle.empty()) {
+          EXPECT_NEAR(imp[0].duration_star, oracle[0].duration_star, 1e-6 * oracle[0].duration_star);
+          EXPECT_NEAR(imp[0].impulse_star, oracle[0].impulse_star, 1e-6 * std::abs(oracle[0].impulse_star));
+        }
       }
     }
 }

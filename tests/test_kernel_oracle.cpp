@@ -157,16 +157,20 @@ struct GapPiece {
   }
 };
 
-// The single-mode P-1 orbit: contact from phase to phase + duration, entering at rate v_in.
+// The single-mode P-1 orbit: contact from phase to phase + duration, entering at rate v_in (before the switch).
 struct BilinearOrbit {
   double phase = 0, duration = 0, v_in = 0, v_out = 0, impulse_star = 0;
   bool admissible = false; ///< g < 0 throughout the contact and > 0 throughout the free flight
 };
 
 // Closed-form P-1 orbit of the N = 1 model: Newton on (phase, duration, entry rate) for the periodicity of the gap.
+// The switch maps eta by T = T01 (a number), so g - c and g' jump by rho01 = psi1 T / psi0 at a contact and by
+// rho10 = psi0 T / psi1 at a release, from g = 0.
 BilinearOrbit bilinear_orbit(const ModalModel& m, const LaneSpec& lane) {
   const double w1sq = m.omega1 * m.omega1, w0 = m.state[0].omega[0] / m.omega1, w1 = m.state[1].omega[0] / m.omega1;
   const double p0 = m.state[0].psi[0], p1 = m.state[1].psi[0];
+  const double rho01 = p1 * m.T01(0, 0) / p0, rho10 = p0 * m.T01(0, 0) / p1;
+  const double g_in = lane.c * (1 - rho01), g_out = lane.c * (1 - rho10); // g just after a contact, a release
   const GapPiece free{w0, lane.xi0, p0 * m.state[0].gamma[0] * lane.accel / w1sq, w0 * w0 * lane.c, lane.omega_star};
   const GapPiece contact{w1, lane.xi1, p1 * m.state[1].gamma[0] * lane.accel / w1sq,
                          (w1 * w1 - m.k * p1 * p1 / w1sq) * lane.c, lane.omega_star};
@@ -174,8 +178,8 @@ BilinearOrbit bilinear_orbit(const ModalModel& m, const LaneSpec& lane) {
   const double scale = lane.accel / w1sq; // gap length scale: entry rate and residuals are measured in it
   // Residual of u = (phase, duration, entry rate / scale): the contact closes, and the free flight returns to it.
   const auto residual = [&](const Eigen::Vector3d& u) -> Eigen::Vector3d {
-    const auto out = contact.advance(u(0), 0, u(2) * scale, u(1));
-    const auto back = free.advance(u(0) + u(1), 0, out[1], period - u(1));
+    const auto out = contact.advance(u(0), g_in, rho01 * u(2) * scale, u(1));
+    const auto back = free.advance(u(0) + u(1), g_out, rho10 * out[1], period - u(1));
     return Eigen::Vector3d(out[0] / scale, back[0] / scale, back[1] / scale - u(2));
   };
   const double half = kPi / (w1 * std::sqrt(1 - lane.xi1 * lane.xi1)); // a free half cycle of S1
@@ -205,14 +209,14 @@ BilinearOrbit bilinear_orbit(const ModalModel& m, const LaneSpec& lane) {
   o.phase = std::fmod(std::fmod(u(0), period) + period, period);
   o.duration = u(1);
   o.v_in = u(2) * scale;
-  const auto out = contact.advance(u(0), 0, o.v_in, u(1));
+  const auto out = contact.advance(u(0), g_in, rho01 * o.v_in, u(1));
   o.v_out = out[1];
-  o.impulse_star = -m.k / (m.k_b * m.L) * contact.integral(u(0), u(1), {0, o.v_in}, out);
+  o.impulse_star = -m.k / (m.k_b * m.L) * contact.integral(u(0), u(1), {g_in, rho01 * o.v_in}, out);
   o.admissible = residual(u).norm() < 1e-12 && o.v_in < 0 && o.v_out > 0 && o.duration > 0 && o.duration < period;
-  for (int k = 1; k < 1000 && o.admissible; ++k) {
+  for (int k = 1; k < 1000 && o.admissible; ++k) { // past the jumps' residuals, g keeps the sign of its state
     const double s = k / 1000.0;
-    o.admissible = contact.advance(u(0), 0, o.v_in, s * u(1))[0] < 0 &&
-                   free.advance(u(0) + u(1), 0, o.v_out, s * (period - u(1)))[0] > 0;
+    o.admissible = contact.advance(u(0), g_in, rho01 * o.v_in, s * u(1))[0] < 0 &&
+                   free.advance(u(0) + u(1), g_out, rho10 * o.v_out, s * (period - u(1)))[0] > 0;
   }
   return o;
 }

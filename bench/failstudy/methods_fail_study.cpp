@@ -69,7 +69,7 @@ int64_t reference_contacts(const ModalModel& m, double omega, int transient, int
   return run(m, {LaneSpec{.omega_star = omega}}, cfg, Precision::LongDouble, Target::Scalar).impacts.size();
 }
 
-// 1. Grazing: in the paper set the P-2 orbit's two contacts per cycle merge into one at omega* ~ 2.39128, where the
+// 1. Grazing: in the paper set the P-2 orbit's two contacts per cycle merge into one at omega* ~ 2.39127, where the
 // short separation between them (g > 0 for a moment) shrinks to nothing. The grazing frequency is bisected on the
 // reference path; 37 lanes approach it from below, d = 1e-2 .. 1e-9, omega* = omega_g - d. Reference contacts: the
 // long double scalar path at 512 steps per period with safety 2.

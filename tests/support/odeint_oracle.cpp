@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 namespace vs::test {
@@ -43,6 +44,15 @@ struct StateRhs {
     return v;
   }
 
+  // g'' / sigma of the state x at tau.
+  double gap_accel(const State& x, double tau) const {
+    State d(x.size());
+    (*this)(x, d, tau);
+    double a = 0;
+    for (int i = 0; i < n; ++i) a += psi[i] * d[n + i];
+    return a;
+  }
+
   // Whether g at x lies on the side that ends contact state j (S0: g < 0, S1: g > 0).
   bool left(int j, const State& x) const { return j == 0 ? gap(x) < 0 : gap(x) > 0; }
 };
@@ -67,16 +77,19 @@ StateRhs make_rhs(const ModalModel& m, const LaneSpec& lane, int j, double sigma
   return r;
 }
 
-// Maps x from state `from` into the other state: projection by T01 or T01^T, then the gap-consistent correction.
-State switch_state(const ModalModel& m, const StateRhs& old_rhs, const StateRhs& new_rhs, int from, const State& x) {
+// Maps x from state `from` into the other state: projection by T01 or T01^T, then (GapConsistent) the correction.
+State switch_state(const ModalModel& m, const StateRhs& old_rhs, const StateRhs& new_rhs, int from, const State& x,
+                   SwitchMap map) {
   const int n = m.modes;
   Eigen::Map<const Eigen::VectorXd> z(x.data(), n), v(x.data() + n, n);
   Eigen::VectorXd zn = from == 0 ? Eigen::VectorXd(m.T01 * z) : Eigen::VectorXd(m.T01.transpose() * z);
   Eigen::VectorXd vn = from == 0 ? Eigen::VectorXd(m.T01 * v) : Eigen::VectorXd(m.T01.transpose() * v);
   Eigen::Map<const Eigen::VectorXd> psi(new_rhs.psi.data(), n);
-  const double pp = psi.squaredNorm();
-  zn -= ((psi.dot(zn) + new_rhs.c_scaled) / pp) * psi;
-  vn -= ((psi.dot(vn) - old_rhs.gap_rate(x)) / pp) * psi;
+  if (map == SwitchMap::GapConsistent) {
+    const double pp = psi.squaredNorm();
+    zn -= ((psi.dot(zn) + new_rhs.c_scaled) / pp) * psi;
+    vn -= ((psi.dot(vn) - old_rhs.gap_rate(x)) / pp) * psi;
+  }
   State out(2 * n + 1, 0.0);
   std::copy(zn.data(), zn.data() + n, out.begin());
   std::copy(vn.data(), vn.data() + n, out.begin() + n);
@@ -86,7 +99,7 @@ State switch_state(const ModalModel& m, const StateRhs& old_rhs, const StateRhs&
 } // namespace
 
 std::vector<ImpactRecord> odeint_impacts(const ModalModel& model, const LaneSpec& lane, int transient, int record,
-                                         double tol, OdeintWork* work) {
+                                         double tol, OdeintWork* work, SwitchMap switch_map) {
   const int n = model.modes;
   double psi_max = 0;
   for (double p : model.state[0].psi) psi_max = std::max(psi_max, std::abs(p));
@@ -99,7 +112,19 @@ std::vector<ImpactRecord> odeint_impacts(const ModalModel& model, const LaneSpec
   const double impulse_scale = -model.k / (model.k_b * model.L) * sigma;
 
   int s = lane.c >= 0 ? 0 : 1;
+  bool armed = true; // g on the side of state s: a sign change ends the state
   double tau_in = 0;
+  // Whether g at x moves on beyond zero for state j (S0: g' <= 0, S1: g' >= 0).
+  const auto further = [&rhs](int j, const State& x) {
+    const double v = rhs[j].gap_rate(x);
+    return j == 0 ? v <= 0 : v >= 0;
+  };
+  // Whether g, beyond zero for state j at x (time tau) just after a switch, moves on beyond: g' that way and either
+  // g'' too or a rise before g turns back (g'^2 / 2|g''|) above 1e-12 of the scaled state (O(1)).
+  const auto moves_on = [&rhs](int j, const State& x, double tau) {
+    const double sign = j == 0 ? -1 : 1, v = sign * rhs[j].gap_rate(x), a = sign * rhs[j].gap_accel(x, tau);
+    return v >= 0 && (a >= 0 || v * v > 2 * -a * 1e-12);
+  };
   auto stepper = odeint::make_dense_output(tol, tol, odeint::runge_kutta_dopri5<State>());
   stepper.initialize(State(2 * n + 1, 0.0), 0.0, period / 64);
   std::vector<ImpactRecord> out;
@@ -112,23 +137,43 @@ std::vector<ImpactRecord> odeint_impacts(const ModalModel& model, const LaneSpec
       r(x, d, t);
     });
     ++done.steps;
-    if (!r.left(s, stepper.current_state())) continue;
+    // The event in this step: g leaving the side of state s or, while g is still beyond zero after the last switch,
+    // the turning point where it moves on beyond (located by bisection of the condition).
+    const State& x1 = stepper.current_state();
+    std::function<bool(const State&)> ended;
+    if (armed) {
+      if (!r.left(s, x1)) continue;
+      ended = [&](const State& x) { return r.left(s, x); };
+    } else {
+      if (!r.left(s, x1)) { // back on its side
+        armed = true;
+        continue;
+      }
+      if (!further(s, x1)) continue;
+      ended = [&](const State& x) { return further(s, x); };
+    }
     double lo = t0, hi = t1;
     while (hi - lo > 1e-14 * period) {
       const double mid = 0.5 * (lo + hi);
       if (mid <= lo || mid >= hi) break;
       stepper.calc_state(mid, xm);
-      (r.left(s, xm) ? hi : lo) = mid;
+      (ended(xm) ? hi : lo) = mid;
     }
     const double te = 0.5 * (lo + hi);
     if (te >= t_end) break;
     stepper.calc_state(te, xm);
-    if (s == 1 && tau_in >= t_rec)
-      out.push_back(
-          ImpactRecord{.time_star = tau_in, .impulse_star = impulse_scale * xm[2 * n], .duration_star = te - tau_in});
-    const State next = switch_state(model, r, rhs[1 - s], s, xm);
-    s = 1 - s;
-    if (s == 1) tau_in = te;
+    State next = xm;
+    // Switches at te until the state holds: one switched into with g beyond zero and moving on beyond did not.
+    for (int again = 0; again < 64; ++again) {
+      if (s == 1 && tau_in >= t_rec && te > tau_in)
+        out.push_back(ImpactRecord{
+            .time_star = tau_in, .impulse_star = impulse_scale * next[2 * n], .duration_star = te - tau_in});
+      next = switch_state(model, rhs[s], rhs[1 - s], s, next, switch_map);
+      s = 1 - s;
+      if (s == 1) tau_in = te;
+      if (!(rhs[s].left(s, next) && moves_on(s, next, te))) break;
+    }
+    armed = !rhs[s].left(s, next);
     stepper.initialize(next, te, stepper.current_time_step());
   }
   if (work) {

@@ -25,7 +25,7 @@ LANE_STATUS_TEXT = {
     0: "ok",
     1: "non-finite state",
     2: "impact-recording capacity exceeded",
-    3: "chatter (>64 switches or an unresolved crossing in one step)",
+    3: "chatter (>1024 switches or an unresolved crossing in one step)",
     4: "not run (interrupted)",
     5: "diverged (switch maps gained energy)",
 }
