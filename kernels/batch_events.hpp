@@ -582,12 +582,17 @@ void handle_batch_step(const ModalView<T>& km, const LaneView<T>& b, const Phase
   L::store(tk.len, zero), L::store(tk.t, zero), L::store(tk.it, zero), L::store(tk.events, zero);
   LaneState<T> o, end;
   while (search != 0) {
+    // Origins beyond the level (beyond_level) and moving back are classified from the level (clear_from_level);
+    // where that does not clear them, they carry on in the per-lane code, as intervals to bisect do.
+    S from = S::load(tk.f0);
+    const uint32_t beyond = search & L::bits(from.f > L::load(b.noise));
+    const uint32_t back = beyond & L::bits(from.d < zero);
+    from.f = xsimd::select(L::from_bits(back), zero, from.f);
     M is_root, is_clear; // classify every lane's interval; the searching lanes act on it
-    classify_slots<T, Arch>(b, S::load(tk.f0), S::load(tk.f1), L::from_bits(search), is_root, is_clear);
-    // Origins beyond the level (beyond_level) carry on in the per-lane code, as intervals to bisect do.
-    const uint32_t beyond = search & L::bits(L::load(tk.f0.f) > L::load(b.noise));
+    classify_slots<T, Arch>(b, from, S::load(tk.f1), L::from_bits(search), is_root, is_clear);
     uint32_t roots = L::bits(is_root) & search & ~beyond;
-    const uint32_t clears = L::bits(is_clear) & search & ~roots & ~beyond, splits = search & ~roots & ~clears;
+    const uint32_t clears = L::bits(is_clear) & search & ~roots & (~beyond | back),
+                   splits = search & ~roots & ~clears;
     const uint32_t storms = roots & L::bits(L::load(tk.events) == B(T(kMaxEventsPerStep)));
     roots &= ~storms;
     for_each_lane(storms, [&](int l) { b.status[l] = kLaneEventStorm; });

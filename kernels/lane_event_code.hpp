@@ -583,6 +583,15 @@ VS_HD void locate_turn(const EventLane<T>& lv, const LaneState<T>& o, Sample<T> 
   }
 }
 
+// Whether f, beyond the level at the origin f0 and moving back (f0.d < 0), has no upward crossing in the step (f1 at
+// its end) once it is back: the crossing search's interval test from the origin with f taken at the level (the
+// residual's return is no event). Where this does not decide, the return is located (next_event).
+template <class T> VS_HD bool clear_from_level(const EventLane<T>& lv, const Sample<T>& f0, const Sample<T>& f1) {
+  const SearchLimits<T> lim = search_limits(lv.b, lv.l);
+  const Sample<T> level{f0.s, T(0), f0.d, f0.dd};
+  return classify_interval(level, f1, lim.M, lim.J, lv.b.noise[lv.l], lim.min_width, false) == Interval::Clear;
+}
+
 // -f and its derivatives.
 template <class T> VS_HD Sample<T> negated(const Sample<T>& a) {
   return {a.s, -a.f, -a.d, -a.dd};
@@ -603,6 +612,7 @@ VS_HD NextEvent next_event(const EventLane<T>& lv, const LaneState<T>& o, Sample
     return c == Crossing::None ? NextEvent::None : c == Crossing::Found ? NextEvent::Switch : NextEvent::Storm;
   }
   if (moves_on(lv.b, lv.l, f0)) return NextEvent::SwitchAtOrigin;
+  if (f0.d < 0 && clear_from_level(lv, f0, f1)) return NextEvent::None;
   const EventLane<T> down = lv.reversed();
   const Crossing c = first_crossing(down, o, negated(f0), negated(f1), te, at);
   if (c == Crossing::Unresolved) return NextEvent::Storm;
