@@ -72,7 +72,7 @@ TEST(TradeoffPareto, KeepsTheUndominatedAndLeavesOutFailuresAndTheExcludedKnob) 
   };
   std::vector<StudyPoint> pts{pt("a", 1, 1e-14),   pt("a", 2, 1e-10),      pt("b", 2, 1e-8), pt("b", 3, 1e-4),
                               pt("b", 0.5, 1e-12), pt("modes", 10, 1e-15), pt("c", 9, 1, 3)};
-  mark_pareto(pts, "modes");
+  mark_pareto(pts, {"modes"});
   const std::vector<bool> want{true, true, false, true, false, false, false};
   for (size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(pts[i].pareto, want[i]) << "point " << i;
 }

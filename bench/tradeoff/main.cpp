@@ -10,7 +10,8 @@
 // settled state; for the modes knob, the double kernel at a converged N, each N settled in its own model (model
 // truncation, not numerics). Errors are measured on the lanes the analysis finds periodic with contacts at both N
 // (chaotic lanes have no pointwise reference) and whose long double contact count does not change from 32 to 48
-// detector steps per period.
+// detector steps per period. The switch-map points compare the plain map (the kernel's) and the gap-consistent one
+// (Boost.Odeint, the only place it exists) at each N against the converged N, on odeint's lanes.
 #include "bench/paper_workload.hpp"
 #include "bench/tradeoff/lane_error.hpp"
 #include "bench/tradeoff/lane_selection.hpp"
@@ -40,6 +41,7 @@ using bench::paper_model;
 struct Options {
   int lanes = 256, settle = 1000, transient = 0, record = 100, reps = 5, threads = 1, modes = 8, converged = 48;
   int odeint_every = 24, odeint_reps = 3;
+  double map_tol = 1e-11; ///< odeint's tolerance on the switch-map points
   std::string out = "speed-accuracy.csv", lanes_out;
 };
 
@@ -97,6 +99,30 @@ public:
       j.pairing.period = &period_conv_;
       jobs.push_back(std::move(j));
     }
+    for (size_t i = 0; i < used_.size(); i += o_.odeint_every) odeint_lanes_.push_back(used_[i]);
+    // The switch maps' convergence with N on the odeint lanes: the kernel's plain map (settled, as the modes knob) and
+    // the gap-consistent map through odeint (from rest), both against the converged N.
+    KernelConfig from_rest = cfg_;
+    from_rest.transient += o_.settle;
+    for (int n : {2, 4, 6, 8, 12, 16, 24}) {
+      if (n >= o_.converged) break;
+      const ModalModel& m = paper_model(n);
+      Job plain = job("map_plain", std::to_string(n), best, cfg_, n);
+      plain.run = kernel_run(m, lanes_, settle(m, lanes_, o_.settle, Precision::Double, Target::Best), cfg_,
+                             Precision::Double, Target::Best, 1);
+      plain.ref = &converged_.impacts;
+      plain.lanes = &odeint_lanes_;
+      plain.pairing.period = &period_conv_;
+      jobs.push_back(std::move(plain));
+      Job gap = job("map_gap_consistent", std::to_string(n), "double dopri5", cfg_, n);
+      gap.point.odeint_tol = o_.map_tol;
+      gap.run = odeint_run(m, lanes_, odeint_lanes_, from_rest, o_.map_tol, 1, test::SwitchMap::GapConsistent);
+      gap.ref = &converged_.impacts;
+      gap.lanes = &odeint_lanes_;
+      gap.pairing.offset = o_.settle;
+      gap.pairing.period = &period_conv_;
+      jobs.push_back(std::move(gap));
+    }
     for (int spp : {8, 12, 16, 24, 48, 64}) {
       KernelConfig c = cfg_;
       c.steps_per_period = spp;
@@ -112,9 +138,6 @@ public:
       c.root_tolerance = r;
       jobs.push_back(kernel_job("root_tolerance", text(r), best, c, Precision::Double, Target::Best));
     }
-    for (size_t i = 0; i < used_.size(); i += o_.odeint_every) odeint_lanes_.push_back(used_[i]);
-    KernelConfig from_rest = cfg_;
-    from_rest.transient += o_.settle;
     for (double tol : {1e-6, 1e-8, 1e-10, 1e-12}) {
       Job j = job("odeint", text(tol), "double dopri5", cfg_, o_.modes);
       j.point.odeint_tol = tol;
@@ -130,7 +153,7 @@ public:
     time_interleaved(runs);
     std::vector<StudyPoint> pts;
     for (Job& j : jobs) pts.push_back(measured(j));
-    mark_pareto(pts, "modes");
+    mark_pareto(pts, {"modes", "map_plain", "map_gap_consistent"});
     return pts;
   }
 

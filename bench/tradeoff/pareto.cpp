@@ -1,9 +1,11 @@
 #include "bench/tradeoff/pareto.hpp"
 
+#include <algorithm>
+
 namespace vs::tradeoff {
 
-void mark_pareto(std::vector<StudyPoint>& points, const std::string& excluded) {
-  auto eligible = [&](const StudyPoint& p) { return p.knob != excluded && p.count_mismatches == 0; };
+void mark_pareto(std::vector<StudyPoint>& points, const std::vector<std::string>& excluded) {
+  auto eligible = [&](const StudyPoint& p) { return std::find(excluded.begin(), excluded.end(), p.knob) == excluded.end() && p.count_mismatches == 0; };
   for (StudyPoint& p : points) {
     p.pareto = eligible(p);
     for (const StudyPoint& q : points) {

@@ -1,7 +1,5 @@
 #include "bench/tradeoff/timed_run.hpp"
 
-#include "support/odeint_oracle.hpp"
-
 #include <algorithm>
 #include <chrono>
 
@@ -42,16 +40,16 @@ TimedRun kernel_run(const ModalModel& model, std::vector<LaneSpec> lanes, std::v
 }
 
 TimedRun odeint_run(const ModalModel& model, std::vector<LaneSpec> lanes, std::vector<int> subset,
-                    const KernelConfig& cfg, double tol, int reps) {
+                    const KernelConfig& cfg, double tol, int reps, test::SwitchMap map) {
   TimedRun r;
   r.lane_periods = static_cast<double>(subset.size()) * (cfg.transient + cfg.record);
   r.reps = reps;
-  r.once = [&model, lanes = std::move(lanes), subset = std::move(subset), cfg, tol] {
+  r.once = [&model, lanes = std::move(lanes), subset = std::move(subset), cfg, tol, map] {
     Outcome o{Impacts(lanes.size()), std::vector<int32_t>(lanes.size(), kLaneOk)};
     const int n = static_cast<int>(subset.size());
 #pragma omp parallel for schedule(dynamic, 1)
     for (int i = 0; i < n; ++i)
-      o.impacts[subset[i]] = test::odeint_impacts(model, lanes[subset[i]], cfg.transient, cfg.record, tol);
+      o.impacts[subset[i]] = test::odeint_impacts(model, lanes[subset[i]], cfg.transient, cfg.record, tol, nullptr, map);
     return o;
   };
   return r;

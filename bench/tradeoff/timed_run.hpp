@@ -4,6 +4,7 @@
 #include "bench/tradeoff/lane_error.hpp"
 #include "kernels/kernel_api.hpp"
 #include "model/modal_model.hpp"
+#include "support/odeint_oracle.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -38,8 +39,8 @@ TimedRun kernel_run(const ModalModel& model, std::vector<LaneSpec> lanes, std::v
                     const KernelConfig& cfg, Precision precision, Target target, int reps);
 
 /// The lanes `subset` through tests/support/odeint_oracle at tolerance tol, from rest (the oracle has no other
-/// start), lanes spread over the OpenMP threads.
+/// start) with the switch map `map`, lanes spread over the OpenMP threads.
 TimedRun odeint_run(const ModalModel& model, std::vector<LaneSpec> lanes, std::vector<int> subset,
-                    const KernelConfig& cfg, double tol, int reps);
+                    const KernelConfig& cfg, double tol, int reps, test::SwitchMap map = test::SwitchMap::Plain);
 
 } // namespace vs::tradeoff
