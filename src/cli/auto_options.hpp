@@ -1,14 +1,9 @@
-// Command-line options and console output of `sweep --modes auto` and `sweep --precision auto`.
+// Command-line options of `sweep --modes auto` and `sweep --precision auto`, and the console line of the latter.
 #pragma once
 
-#include "cli/run_options.hpp"
-#include "model/params.hpp"
-#include "sweep/mode_selection.hpp"
-#include "sweep/precision_selection.hpp"
+#include "sweep/run_inputs.hpp"
 
 #include <CLI/CLI.hpp>
-
-#include <vector>
 
 namespace vs::cli {
 
@@ -24,12 +19,6 @@ struct AutoOptions {
 private:
   CLI::Option *tol_ = nullptr, *max_ = nullptr, *pilot_ = nullptr, *accuracy_ = nullptr;
 };
-
-/// --modes auto: solves (or reads) max_modes modes, runs the pilot on the grid's pilot frequencies and solves
-/// the chosen N (a modal file is cut to it); p.modes follows. Prints the evidence table on stderr unless quiet. Returns
-/// false if a stop signal interrupted the pilot.
-bool choose_modes(const RunOptions& run, Params& p, const std::vector<double>& grid, const SweepSpec& spec,
-                  const ModeSelectionConfig& cfg, bool quiet, ModalSource& src, ModeSelection& sel);
 
 /// One line on stderr: how many blocks and lanes --precision auto computed in float.
 void print_precision_selection(const PrecisionSelection& sel);

@@ -10,11 +10,10 @@
 #include "io/h5file.hpp"
 #include "io/sweep_h5.hpp"
 #include "io/sweep_parts.hpp"
-#include "kernels/cuda_backend.hpp"
-#include "model/param_input.hpp"
 #include "model/params.hpp"
 #include "sweep/analysis.hpp"
 #include "sweep/band_report.hpp"
+#include "sweep/job_setup.hpp"
 #include "sweep/multistart.hpp"
 #include "sweep/sweep.hpp"
 #include "sweep/sweep_job.hpp"
@@ -27,160 +26,31 @@ namespace vs::cli {
 
 namespace {
 
-struct SweepOptions {
+/// The sweep's inputs and what only the command line has: the output file, the console, resume.
+struct SweepOptions : SweepInput {
   ParamOptions params;
   RunOptions run;
-  std::string omega, omega_list, out;
-  bool quiet = false, analyze = false;
-  AnalysisConfig analysis;
-  int starts = 1;
-  int64_t seed = 1;
-  double spread = 3;
-  std::string continuation, chain;
+  std::string out;
+  bool quiet = false;
   AutoOptions autos;
-  std::string backend = "cpu";
-  int compress = 1;  ///< gzip level of the impact arrays
-  std::string lanes; ///< --lanes FIRST:LAST
+  int compress = 1; ///< gzip level of the impact arrays
   bool resume = false, full_bands = false;
-  int64_t part_lanes = 0; ///< --part-lanes
 };
-
-/// Lane-level parameter that --chain varies, and its values.
-struct Chain {
-  std::string key;
-  std::vector<double> values;
-};
-
-Chain parse_chain(const std::string& text) {
-  Chain c;
-  if (text.empty()) return c;
-  const auto eq = text.find('=');
-  if (eq == std::string::npos) throw UsageError("--chain = '" + text + "': expected KEY=v1,v2,...");
-  c.key = text.substr(0, eq);
-  static const char* keys[] = {"damping.xi0", "damping.xi1", "contact.c", "excitation.accel", "excitation.disp"};
-  bool known = false;
-  for (const char* k : keys) known |= c.key == k;
-  if (!known)
-    throw UsageError("--chain key '" + c.key +
-                     "': must be one of damping.xi0, damping.xi1, contact.c, excitation.accel, excitation.disp");
-  try {
-    c.values = parse_number_list(text.substr(eq + 1), "--chain " + c.key);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-  return c;
-}
-
-/// The parameter set of chain value v (validated like any other input).
-Params chain_params(Params p, const Chain& c, double v) {
-  if (c.key == "damping.xi0") p.damping.xi0 = v;
-  if (c.key == "damping.xi1") p.damping.xi1 = v;
-  if (c.key == "contact.c") p.contact.c = v;
-  if (c.key == "excitation.accel") p.excitation = {AmplitudeKind::Acceleration, v};
-  if (c.key == "excitation.disp") p.excitation = {AmplitudeKind::Displacement, v};
-  validate(p);
-  return p;
-}
-
-std::vector<double> frequencies(const SweepOptions& o) {
-  if (o.omega.empty() == o.omega_list.empty())
-    throw UsageError("give exactly one of --omega MIN:MAX:COUNT and --omega-list");
-  std::vector<double> w;
-  try {
-    w = o.omega.empty() ? parse_number_list(o.omega_list, "--omega-list") : parse_omega_grid(o.omega);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-  if (w.empty()) throw UsageError("the frequency grid is empty");
-  for (double x : w) check_omega(x, o.omega.empty() ? "--omega-list" : "--omega");
-  return w;
-}
-
-/// --lanes FIRST:LAST as a column range of a grid of n frequencies.
-ColumnRange parse_slice(const std::string& text, int64_t n) {
-  if (text.empty()) return {0, n};
-  const auto colon = text.find(':');
-  long long a = -1, b = -1;
-  int used = 0;
-  if (colon == std::string::npos || std::sscanf(text.c_str(), "%lld:%lld%n", &a, &b, &used) != 2 ||
-      used != static_cast<int>(text.size()))
-    throw UsageError("--lanes = '" + text + "': expected FIRST:LAST (0-based frequencies, LAST excluded)");
-  if (!(a >= 0 && a < b && b <= n))
-    throw UsageError("--lanes = '" + text + "': must satisfy 0 <= FIRST < LAST <= " + std::to_string(n) +
-                     " (the grid's frequencies)");
-  return {a, b};
-}
 
 /// Validates the options and builds the job and what its file records; a return value is an early exit code.
 std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& info) {
-  Params p = o.params.load();
-  SweepSpec spec = o.run.spec(true);
-  job.auto_precision = o.run.precision == "auto";
-  o.autos.check(o.params.auto_modes(), job.auto_precision);
-  spec.omega_star = frequencies(o);
-  spec.backend = parse_backend(o.backend);
-  if (spec.backend == Backend::Cuda && o.analyze)
-    throw UsageError("--backend cuda: --analyze needs tangent vectors and stroboscopic states, which the "
-                     "GPU path does not compute; use --backend cpu");
-  if (spec.backend == Backend::Cuda && job.auto_precision)
-    throw UsageError("--backend cuda: --precision auto chooses per CPU SIMD block; give double or float");
-  if (o.analysis.pmax < 1 || o.analysis.pmax > 1024)
-    throw UsageError("--pmax = " + std::to_string(o.analysis.pmax) + ": must be in [1, 1024]");
-  if (!(o.analysis.period_tol > 0 && o.analysis.period_tol < 1)) throw UsageError("--period-tol must be in (0, 1)");
-  if (o.analyze) spec.kernel = analysis_kernel(spec.kernel, o.analysis);
-  o.autos.precision.analysis = o.analysis; // the label rule of --precision auto uses --pmax etc.
-  if (o.compress < 0 || o.compress > 9)
-    throw UsageError("--compress = " + std::to_string(o.compress) + ": must be in [0, 9]");
-  check_writable(o.out);
-  check_output_is_no_input(o.out, {{"--config", o.params.config}, {"--modal", o.run.modal_file}});
-  check_modal_overrides(o.params, o.run.modal_file);
-  if (o.starts < 1 || o.starts > 4096)
-    throw UsageError("--starts = " + std::to_string(o.starts) + ": must be in [1, 4096]");
-  if (!(o.spread > 0 && o.spread <= 100)) throw UsageError("--spread must be in (0, 100]");
-  if (o.seed < 0) throw UsageError("--seed = " + std::to_string(o.seed) + ": must be in [0, 9223372036854775807]");
-  if (!o.continuation.empty() && o.continuation != "up" && o.continuation != "down")
-    throw UsageError("--continuation = " + o.continuation + ": must be up or down");
-  if (job.auto_precision && !o.continuation.empty())
-    throw UsageError("--precision auto: not with --continuation (each step starts from the previous one)");
-  const Chain chain = parse_chain(o.chain);
-  const std::vector<double> chain_values = chain.values.empty() ? std::vector<double>{0} : chain.values;
-  job.slice = parse_slice(o.lanes, static_cast<int64_t>(spec.omega_star.size()));
-  if (job.auto_precision && !o.lanes.empty() &&
-      (job.slice.first % 64 != 0 ||
-       (job.slice.last % 64 != 0 && job.slice.last != static_cast<int64_t>(spec.omega_star.size()))))
-    throw UsageError("--lanes = " + o.lanes +
-                     " with --precision auto: FIRST and LAST must be multiples of 64 (LAST may be "
-                     "the grid's end), so that its blocks of lanes decide as in one run");
-  if (!o.continuation.empty() && !o.lanes.empty())
-    throw UsageError("--lanes: not with --continuation (each frequency starts from the previous one's end)");
-  ModalSource src;
-  ModeSelection modes_auto;
-  if (!o.params.auto_modes())
-    src = o.run.modal(p, o.params.modes.empty() ? 0 : p.modes);
-  else if (!choose_modes(o.run, p, spec.omega_star, spec, o.autos.modes, o.quiet, src, modes_auto))
+  if (o.params.auto_modes()) install_stop_handlers(); // the pilot of --modes auto stops on a signal
+  o.autos.check(o.params.auto_modes(), o.run.precision == "auto");
+  o.modes_auto = o.autos.modes;
+  o.precision_auto = o.autos.precision;
+  const auto check_outputs = [&] {
+    if (o.compress < 0 || o.compress > 9)
+      throw UsageError("--compress = " + std::to_string(o.compress) + ": must be in [0, 9]");
+    check_writable(o.out);
+    check_output_is_no_input(o.out, {{"--config", o.params.config}, {"--modal", o.run.modal_file}});
+  };
+  if (!prepare_sweep(o.params, o.run, o, o.quiet, stop_requested(), check_outputs, job, info))
     return 128 + stop_signal(); // interrupted in the pilot: nothing to keep
-  for (double v : chain_values) job.chain_params.push_back(chain.key.empty() ? p : chain_params(p, chain, v));
-  job.model = std::move(src.model);
-  job.grid = std::move(spec.omega_star);
-  spec.omega_star.clear();
-  job.spec = spec;
-  job.starts = o.starts;
-  job.seed = static_cast<uint64_t>(o.seed);
-  job.spread = o.spread;
-  job.analyze = o.analyze;
-  job.analysis = o.analysis;
-  job.continuation = o.continuation;
-  job.precision_cfg = o.autos.precision;
-  if (o.part_lanes < 0 || o.part_lanes > (int64_t{1} << 24))
-    throw UsageError("--part-lanes = " + std::to_string(o.part_lanes) + ": must be in [1, 16777216] (0: automatic)");
-  job.part_lanes = o.part_lanes;
-  info.params_toml = to_toml(p);
-  info.modal_source = src.source;
-  if (spec.backend == Backend::Cuda) info.device = cuda_device_name();
-  info.chain_key = chain.key;
-  info.chain_values = chain.values;
-  if (o.params.auto_modes()) info.modes_auto = modes_auto;
-  info.identity = job_identity(job, info);
   return std::nullopt;
 }
 

@@ -6,6 +6,7 @@
 #include "io/h5file.hpp"
 #include "io/trace_h5.hpp"
 #include "model/param_input.hpp"
+#include "sweep/job_setup.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -29,22 +30,14 @@ Command add_trace_command(CLI::App& app) {
   sub->add_option("--samples-per-period", opt->samples, "samples per excitation period (default 64)");
   sub->add_option("--out", opt->out, "output HDF5 file (docs/sweep-schema.md)")->required();
   return {sub, [opt]() {
-            const Params p = opt->params.load();
-            RunOptions run = opt->run;
-            run.steps = opt->samples;
-            if (opt->samples < 4 || opt->samples > 100000)
-              throw UsageError("--samples-per-period = " + std::to_string(opt->samples) + ": must be in [4, 100000]");
-            const SweepSpec spec = run.spec();
-            check_omega(opt->omega, "--omega");
-            check_writable(opt->out);
-            check_output_is_no_input(opt->out, {{"--config", opt->params.config}, {"--modal", opt->run.modal_file}});
-            check_modal_overrides(opt->params, run.modal_file);
-            const ModalSource src = run.modal(p, opt->params.modes.empty() ? 0 : p.modes);
-            const LaneSpec lane = lanes_for(p, src.model.omega1, {opt->omega}).front();
+            const TraceJob t = prepare_trace(opt->params, opt->run, opt->omega, opt->samples, [&] {
+              check_writable(opt->out);
+              check_output_is_no_input(opt->out, {{"--config", opt->params.config}, {"--modal", opt->run.modal_file}});
+            });
             const auto t0 = std::chrono::steady_clock::now();
-            const Trace tr = run_trace(src.model, lane, spec.kernel);
+            const Trace tr = run_trace(t.src.model, t.lane, t.kernel);
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            write_trace_h5(opt->out, src.model, lane, spec.kernel, tr, to_toml(p), provenance(seconds, false));
+            write_trace_h5(opt->out, t.src.model, t.lane, t.kernel, tr, to_toml(t.params), provenance(seconds, false));
             std::fprintf(stderr, "%zu samples, %zu switches, %zu impacts recorded\n", tr.time_star.size(),
                          tr.switch_time_star.size(), tr.impacts.impacts.size());
             return 0;
