@@ -36,20 +36,26 @@ std::string part_name(int row, const ColumnRange& c) {
 
 } // namespace
 
-void write_map_part(const std::string& out, int row, const PartResult& p, const std::string& identity) {
-  H5Writer w(parts_dir_of(out) + "/" + part_name(row, p.columns));
+MapCells map_cells(const PartResult& p) {
   const int64_t n = p.columns.width();
-  std::vector<int32_t> period(n), q(n), code(n);
-  std::vector<double> lyap(n), fmax(n), imax(n, 0);
+  MapCells c;
+  c.period.resize(n), c.impacts_per_cycle.resize(n), c.label_code.resize(n);
+  c.lyapunov_max.resize(n), c.floquet_max.resize(n), c.impulse_max.assign(n, 0);
   for (int64_t j = 0; j < n; ++j) {
     const LaneAnalysis& a = p.analysis[j];
-    period[j] = a.period, q[j] = a.impacts_per_cycle, code[j] = a.label_code;
-    lyap[j] = a.lyapunov, fmax[j] = a.floquet_max;
+    c.period[j] = a.period, c.impacts_per_cycle[j] = a.impacts_per_cycle, c.label_code[j] = a.label_code;
+    c.lyapunov_max[j] = a.lyapunov, c.floquet_max[j] = a.floquet_max;
     for (int64_t i = p.lanes.offsets[j]; i < p.lanes.offsets[j + 1]; ++i)
-      imax[j] = std::max(imax[j], p.lanes.impacts[i].impulse_star);
+      c.impulse_max[j] = std::max(c.impulse_max[j], p.lanes.impacts[i].impulse_star);
   }
-  const std::vector<int32_t>* ints[] = {&period, &q, &code};
-  const std::vector<double>* doubles[] = {&lyap, &fmax, &imax};
+  return c;
+}
+
+void write_map_part(const std::string& out, int row, const PartResult& p, const std::string& identity) {
+  H5Writer w(parts_dir_of(out) + "/" + part_name(row, p.columns));
+  const MapCells c = map_cells(p);
+  const std::vector<int32_t>* ints[] = {&c.period, &c.impacts_per_cycle, &c.label_code};
+  const std::vector<double>* doubles[] = {&c.lyapunov_max, &c.floquet_max, &c.impulse_max};
   for (int k = 0; k < 3; ++k) w.write_vector(kIntCells[k], std::span<const int32_t>(*ints[k]));
   for (int k = 0; k < 3; ++k) w.write_vector(kDoubleCells[k], std::span<const double>(*doubles[k]));
   w.set_int_attr("/", "row", row);

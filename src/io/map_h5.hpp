@@ -46,6 +46,15 @@ private:
   std::vector<std::unique_ptr<RowStore>> rows_;
 };
 
+/// The cells of a map row's part, as the map file stores them.
+struct MapCells {
+  std::vector<int32_t> period, impacts_per_cycle, label_code;
+  std::vector<double> lyapunov_max, floquet_max, impulse_max; ///< impulse_max: largest recorded I* (0: no impacts)
+};
+
+/// A part's cells from its analysis and impacts.
+MapCells map_cells(const PartResult& part);
+
 /// Writes row `row`'s finished part into the parts directory of `out` (any process; the directory's owner merges).
 void write_map_part(const std::string& out, int row, const PartResult& part, const std::string& identity);
 

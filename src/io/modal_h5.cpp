@@ -150,6 +150,24 @@ void annotate_modal(H5Writer& w, std::size_t modes) {
 
 } // namespace
 
+SampledShapes sample_shapes(const ModeSet& ms, int grid_points) {
+  if (grid_points < 2)
+    throw std::invalid_argument("write_modal_h5: grid_points = " + std::to_string(grid_points) + " must be at least 2");
+  const auto g = static_cast<std::size_t>(grid_points);
+  const double L = ms.params.total_length();
+  SampledShapes out;
+  out.x.resize(g);
+  for (std::size_t j = 0; j < g; ++j) out.x[j] = L * static_cast<double>(j) / static_cast<double>(g - 1);
+  out.x.back() = L;
+  for (int s = 0; s < 2; ++s) {
+    const auto n = static_cast<std::size_t>(ms.state[s].omega.size());
+    out.shapes[s].resize(n * g);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < g; ++j) out.shapes[s][i * g + j] = ms.displacement(s, static_cast<int>(i), out.x[j]);
+  }
+  return out;
+}
+
 void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points, const std::string& params_toml) {
   if (grid_points < 2)
     throw std::invalid_argument("write_modal_h5: grid_points = " + std::to_string(grid_points) + " must be at least 2");
@@ -168,10 +186,8 @@ void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
   w.set_double_attr("/", "contact_d", ms.params.contact_offset());
   w.set_string_attr("/", "params_toml", params_toml);
 
-  std::vector<double> x(g);
-  for (std::size_t j = 0; j < g; ++j) x[j] = m.L * static_cast<double>(j) / static_cast<double>(g - 1);
-  x.back() = m.L;
-  w.write_vector("/x", x);
+  const SampledShapes sampled = sample_shapes(ms, grid_points);
+  w.write_vector("/x", sampled.x);
 
   for (int s = 0; s < 2; ++s) {
     const std::string grp = state_group(s);
@@ -184,10 +200,7 @@ void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
     w.write_vector(grp + "/psi", st.psi);
     w.write_vector(grp + "/Y", st.Y);
     w.write_vector(grp + "/Theta", st.Theta);
-    std::vector<double> shapes(n * g);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < g; ++j) shapes[i * g + j] = ms.displacement(s, static_cast<int>(i), x[j]);
-    w.write_matrix(grp + "/shapes", shapes, n, g);
+    w.write_matrix(grp + "/shapes", sampled.shapes[s], n, g);
   }
 
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> t01 = m.T01;
