@@ -35,6 +35,15 @@ set_source_files_properties(kernels/exp_sincos_avx2.cpp PROPERTIES COMPILE_OPTIO
 set_source_files_properties(kernels/exp_sincos_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
 target_compile_definitions(vibrosweep_core PUBLIC VIBROSWEEP_VERSION="${PROJECT_VERSION}")
 include(cmake/cuda.cmake)
+# The Python module (docs/python.md): on when Debian's pybind11 is found; the core is then position-independent.
+if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3) # Debian's python3 (numpy, h5py), not another one on PATH
+endif()
+find_package(pybind11 2.10 CONFIG QUIET)
+option(VIBROSWEEP_PYTHON "build the Python module vibrosweep (pybind11) into build/python" ${pybind11_FOUND})
+if(VIBROSWEEP_PYTHON)
+  set_target_properties(vibrosweep_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(vibrosweep ${CLI_SOURCES})
@@ -84,6 +93,10 @@ if(EXISTS /usr/bin/python3)
   else()
     message(STATUS "xarray test left out: /usr/bin/python3 cannot import xarray and h5netcdf")
   endif()
+endif()
+
+if(VIBROSWEEP_PYTHON)
+  include(cmake/python.cmake)
 endif()
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
