@@ -16,6 +16,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -173,9 +175,14 @@ public:
   std::vector<PartResult> parts;
 };
 
+// OpenMP's thread count when the module was loaded: threads = 0 means it again after a call that set another
+// (run_sweep sets the process-wide count; the CLI runs one job per process).
+const int g_default_threads = omp_get_max_threads();
+
 // Runs a job as one part (results do not depend on the parts), the GIL released; the finished columns' part.
 PartResult run_one_part(SweepJob& job, Hook& hook, const std::function<void(int64_t, int64_t, double)>& progress,
                         JobOutcome& outcome) {
+  if (job.spec.threads == 0) omp_set_num_threads(g_default_threads);
   const int64_t lanes = job.slice.width() * job.rows();
   job.part_lanes = std::max<int64_t>(64, (lanes + 63) / 64 * 64);
   MemoryStore store;
