@@ -316,9 +316,17 @@ def png_ok(path):
     return kinds[0] == b"IHDR" and kinds[-1] == b"IEND" and b"IDAT" in kinds
 
 
-def test_the_fig7a_example_writes_its_png(tmp_path):
+def test_the_fig7a_example_writes_its_png_with_the_papers_peaks(tmp_path):
+    """Run as a user runs it: no arguments, from another directory; its PNG and the peaks of the paper's Fig. 7(a)."""
     script = os.path.join(ROOT, "docs", "examples", "fig7a.py")
-    env = dict(os.environ, VIBROSWEEP_FIG7A_LANES="150", VIBROSWEEP_FIG7A_TRANSIENT="200", MPLBACKEND="Agg")
-    r = subprocess.run([sys.executable, script], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    r = subprocess.run([sys.executable, script], cwd=tmp_path, capture_output=True, text=True, timeout=240)
     assert r.returncode == 0, r.stderr
     assert png_ok(tmp_path / "fig7a.png")
+    peaks = {}
+    for line in r.stdout.splitlines():  # "n = 1 peak: omega* = 1.3587, I* = 4.4e-04"
+        name, rest = line.split(" peak: ")
+        w, i = (float(part.split(" = ")[1]) for part in rest.split(", "))
+        peaks[name] = (w, i)
+    # The paper on Fig. 7(a): n = 1 at 1.36, n = 2 at exactly twice it (2.72) with 20% of its amplitude.
+    assert abs(peaks["n = 1"][0] - 1.36) < 0.005 and abs(peaks["n = 2"][0] - 2.72) < 0.005, peaks
+    assert abs(peaks["n = 2"][1] / peaks["n = 1"][1] - 0.20) < 0.03, peaks
