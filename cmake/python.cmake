@@ -23,10 +23,12 @@ install(FILES ${VS_PY_SOURCES} DESTINATION ${VIBROSWEEP_PYTHON_INSTALL_DIR}/vibr
 execute_process(COMMAND /usr/bin/python3 -c "import pytest, h5py, numpy" RESULT_VARIABLE VS_NO_PYTEST OUTPUT_QUIET
                 ERROR_QUIET)
 if(VS_NO_PYTEST EQUAL 0)
-  # The module against the real program's files, bit for bit (tests/python/test_module.py), and the Fig. 7(a) example.
+  # The module against the real program's files, bit for bit (tests/python/test_module.py), the Fig. 7(a) example and
+  # `cmake --install` of this build tree into a temporary prefix.
   add_test(NAME python_module
            COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep> PYTHONPATH=${CMAKE_BINARY_DIR}/python
-                   MPLBACKEND=Agg /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                   VIBROSWEEP_BUILD=${CMAKE_BINARY_DIR} VIBROSWEEP_CMAKE=${CMAKE_COMMAND} MPLBACKEND=Agg
+                   /usr/bin/python3 -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_module.py)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300)
 else()

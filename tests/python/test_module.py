@@ -14,6 +14,7 @@ import signal
 import struct
 import subprocess
 import sys
+import sysconfig
 import threading
 import time
 import zlib
@@ -198,6 +199,17 @@ def test_sweep_errors_carry_the_cli_messages():
     with pytest.raises(ValueError) as e:
         vs.sweep(omega=np.array([1.0, float("nan")]), progress=False)
     assert str(e.value) == cli_message(*base, "--omega-list", "1,nan")
+    for kw, args in [(dict(omega=(1.0, 2.0, -4)), ["--omega", "1:2:-4"]),
+                     (dict(omega=(float("nan"), 2.0, 4)), ["--omega", "nan:2:4"]),
+                     (dict(omega=(1.0, 2.0, 4), spread=float("nan")), ["--omega", "1:2:4", "--spread", "nan"]),
+                     (dict(omega=(1.0, 2.0, 4), period_tol=float("nan"), analyze=True),
+                      ["--omega", "1:2:4", "--period-tol", "nan", "--analyze"])]:
+        with pytest.raises(ValueError) as e:
+            vs.sweep(progress=False, **kw)
+        assert str(e.value) == cli_message(*base, *args), kw
+    with pytest.raises(ValueError) as e:
+        vs.Parameters().set("contact.k", float("nan"))
+    assert str(e.value) == cli_message("modes", "--set", "contact.k=nan")
 
 
 def test_bad_arguments_are_type_or_value_errors():
@@ -218,22 +230,32 @@ def test_bad_arguments_are_type_or_value_errors():
         vs.trace(omega="1.9")
 
 
-def test_keyboard_interrupt_keeps_the_finished_lanes(tmp_path):
+def interrupted(call, delay=0.5):
+    """Runs call() with SIGINT sent to this process `delay` s after it starts (from a timer thread); returns the
+    Interrupted it raised and the seconds from the signal to the return."""
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)
-    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
-    n = 20000  # about a minute on two cores: the signal comes long before the end
-    t0 = time.monotonic()
+    sent = []
+    timer = threading.Timer(delay, lambda: (sent.append(time.monotonic()), os.kill(os.getpid(), signal.SIGINT)))
     try:
         timer.start()
         with pytest.raises(vs.Interrupted) as e:
-            vs.sweep(omega=(0.5, 3.5, n), transient=400, record=20, threads=2, progress=False)
+            call()
+        back = time.monotonic()
     finally:
         timer.cancel()
         signal.signal(signal.SIGINT, previous)
-    elapsed = time.monotonic() - t0
-    r = e.value.result
-    assert isinstance(e.value, KeyboardInterrupt) and not r.complete
-    assert 0 < r.lanes_done < n and elapsed < 5, (r.lanes_done, elapsed)
+    assert sent and isinstance(e.value, KeyboardInterrupt)
+    return e.value, back - sent[0]
+
+
+def test_keyboard_interrupt_keeps_the_finished_lanes(tmp_path):
+    n = 20000  # about a minute on two cores: the signal comes long before the end
+    e, latency = interrupted(lambda: vs.sweep(omega=(0.5, 3.5, n), transient=400, record=20, threads=2,
+                                              progress=False))
+    r = e.result
+    assert not r.complete and 0 < r.lanes_done < n, r.lanes_done
+    # One block (8 lanes x 420 periods) takes milliseconds; the rest of the run would take most of a minute.
+    assert latency < 1.0, latency
     # The finished lanes are those of the CLI's run of just those frequencies.
     ref, mine = str(tmp_path / "cli.h5"), str(tmp_path / "py.h5")
     cli("sweep", "--omega", f"0.5:3.5:{n}", "--transient", "400", "--record", "20", "--lanes", f"0:{r.lanes_done}",
@@ -244,6 +266,18 @@ def test_keyboard_interrupt_keeps_the_finished_lanes(tmp_path):
         assert f.attrs["complete"] == 0 and f.attrs["lanes_done"] == r.lanes_done
         assert (f["lane_status"][r.lanes_done:] == 4).all()
     assert not os.path.exists(mine + ".parts")
+
+
+def test_keyboard_interrupt_stops_a_map_and_keeps_its_finished_cells(tmp_path):
+    e, latency = interrupted(lambda: vs.map(x=(0.5, 3.5, 400), y=("damping.xi1", 0.01, 0.05, 40), transient=400,
+                                            record=16, threads=2, progress=False))
+    m = e.result
+    assert not m.complete and latency < 1.0, latency
+    assert m.period.shape == (40, 400) and (m.label_code[-1] == 7).all()  # the last row never ran: class failed
+    m.to_hdf5(str(tmp_path / "map.h5"))
+    with h5py.File(tmp_path / "map.h5", "r") as f:
+        assert f.attrs["complete"] == 0 and 0 < f.attrs["cells_done"] < 40 * 400
+        assert f["period"][()].tobytes() == m.period.tobytes()
 
 
 def test_arrays_are_views_that_outlive_their_result():
@@ -278,6 +312,36 @@ def test_progress_callback_and_its_exceptions():
         raise RuntimeError("stop here")
     with pytest.raises(RuntimeError, match="stop here"):
         vs.sweep(omega=(1.0, 2.0, 32), transient=50, record=10, progress=fail)
+
+
+def test_progress_true_draws_a_tqdm_bar_and_none_draws_none_off_a_terminal(capsys):
+    pytest.importorskip("tqdm")
+    vs.sweep(omega=(1.0, 2.0, 32), transient=50, record=10, progress=True)
+    err = capsys.readouterr().err
+    assert "32/32" in err and "lane" in err, err
+    vs.sweep(omega=(1.0, 2.0, 32), transient=50, record=10)  # stderr is captured here, not a terminal
+    assert capsys.readouterr().err == ""
+
+
+def test_cmake_install_puts_an_importable_package_into_the_prefix(tmp_path):
+    build = os.environ.get("VIBROSWEEP_BUILD")
+    if not build:
+        pytest.skip("VIBROSWEEP_BUILD (the build tree) not given")
+    prefix = tmp_path / "prefix"
+    r = subprocess.run([os.environ.get("VIBROSWEEP_CMAKE", "cmake"), "--install", build, "--prefix", str(prefix)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    # The prefix's site-packages as the interpreter itself names it, and an environment without the build tree.
+    site = sysconfig.get_path("purelib", "posix_prefix", {"base": str(prefix)})
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["PYTHONPATH"] = site
+    code = ("import vibrosweep as vs; r = vs.sweep(omega=(1.0, 2.0, 8), transient=20, record=5, progress=False); "
+            "print(vs.__file__); print(r.lanes_done)")
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    where, lanes = r.stdout.split()
+    assert where == os.path.join(site, "vibrosweep", "__init__.py") and lanes == "8"
 
 
 def test_a_sweep_releases_the_gil():
