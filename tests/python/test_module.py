@@ -184,6 +184,24 @@ def test_parameter_errors_carry_the_cli_messages():
         p.set("contact.k", "stiff")
 
 
+def test_a_toml_file_gives_the_cli_files_parameters_and_errors(tmp_path):
+    config = tmp_path / "model.toml"
+    config.write_text("[contact]\nk = 1.33e7\n[damping]\nxi1 = 0.05\n")
+    ref, mine = str(tmp_path / "cli.h5"), str(tmp_path / "py.h5")
+    cli("modes", "--preset", "paper2007", "--config", config, "--grid", "51", "--out", ref)
+    p = vs.Parameters.from_toml(config)
+    assert p["contact.k"] == 1.33e7 and p["damping.xi1"] == 0.05
+    vs.modes(p, grid=51).to_hdf5(mine)
+    same_files(ref, mine)
+    config.write_text("[contact]\nk = -1.0\n")
+    with pytest.raises(ValueError) as e:
+        vs.Parameters.from_toml(config)
+    assert str(e.value) == cli_message("modes", "--config", config)
+    with pytest.raises(ValueError) as e:
+        vs.Parameters.from_toml(tmp_path / "none.toml")
+    assert str(e.value) == cli_message("modes", "--config", tmp_path / "none.toml")
+
+
 def test_sweep_errors_carry_the_cli_messages():
     base = ["sweep", "--preset", "paper2007", "--out", "/tmp/never-written.h5"]
     cases = [(dict(transient=-1), ["--omega", "1:2:4", "--transient", "-1"]),
