@@ -6,6 +6,7 @@ messages; KeyboardInterrupt keeps the finished lanes; arrays outlive their resul
     VIBROSWEEP_CLI=build/vibrosweep PYTHONPATH=build/python /usr/bin/python3 -m pytest tests/python/test_module.py
 """
 
+import ctypes
 import gc
 import importlib.machinery
 import importlib.util
@@ -319,6 +320,18 @@ def test_one_and_two_threads_give_the_same_results(tmp_path):
     one.to_hdf5(str(tmp_path / "1.h5")), two.to_hdf5(str(tmp_path / "2.h5"))
     same_files(str(tmp_path / "1.h5"), str(tmp_path / "2.h5"))
     assert one.impulse_star.tobytes() == two.impulse_star.tobytes()
+
+
+def test_threads_zero_after_threads_one_runs_on_the_default_count():
+    gomp = ctypes.CDLL("libgomp.so.1")  # the OpenMP runtime the module runs on, already loaded in this process
+    default = gomp.omp_get_max_threads()
+    if default < 2:
+        pytest.skip("one OpenMP thread by default: nothing to tell apart")
+    kw = dict(omega=(1.0, 2.0, 16), transient=20, record=5, progress=False)
+    vs.sweep(threads=1, **kw)
+    assert gomp.omp_get_max_threads() == 1  # the sweep set the process-wide count, and this sees it
+    vs.sweep(threads=0, **kw)
+    assert gomp.omp_get_max_threads() == default
 
 
 def test_progress_callback_and_its_exceptions():
