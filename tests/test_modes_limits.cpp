@@ -155,5 +155,14 @@ TEST(ModesLimits, NearDegeneratePairFiftyNineSixty) {
   }
 }
 
+// Far above every mode (beta ell beyond the range of int) the count saturates instead of wrapping: it stays above
+// kMaxModes (an unchecked cast made it INT_MIN, and the sum overflowed).
+TEST(ModesLimits, CountSaturatesAtHugeFrequencies) {
+  const Params p = paper_at(8);
+  for (int s = 0; s < 2; ++s)
+    for (double w : {1e10, 1e12, 1e20, 1e40, 1e100, 1e200, 1e300, 1.7e308})
+      EXPECT_GE(count_below(p, s, w), kMaxModes) << "state " << s << " at omega = " << w;
+}
+
 } // namespace
 } // namespace vs::test

@@ -8,6 +8,8 @@ namespace vs {
 namespace {
 // Below this beta*ell the exact end stiffness is replaced by K - omega^2 M (error O(lambda^8), < 1e-13 relative).
 constexpr double kSmallLambda = 0.02;
+// Largest count fixed_end_count returns: far above kMaxModes, and three of them still fit an int.
+constexpr int kCountCap = 1 << 28;
 } // namespace
 
 BeamMember::BeamMember(const Beam& beam, double omega) : beam_(beam), omega_(omega) {
@@ -37,9 +39,11 @@ Eigen::Matrix2d BeamMember::end_stiffness() const {
 
 int BeamMember::fixed_end_count() const {
   if (lambda_ < kSmallLambda) return 0;
+  const double turns = std::floor(lambda_ / std::numbers::pi);
+  if (!(turns < kCountCap)) return kCountCap; // beyond int (and any mode asked for): the count saturates
   const double eps = std::exp(-lambda_);
   const double delta = 2 * eps - std::cos(lambda_) * (1 + eps * eps);
-  const int i = static_cast<int>(std::floor(lambda_ / std::numbers::pi));
+  const int i = static_cast<int>(turns);
   const int sign_delta = delta > 0 ? 1 : (delta < 0 ? -1 : 0);
   const int parity = (i % 2 == 0) ? 1 : -1;
   return i - (1 - parity * sign_delta) / 2;

@@ -18,7 +18,7 @@ public:
   /// End stiffness: [shear; moment] = D [w; dw/ds] at s = ell (symmetric 2x2).
   Eigen::Matrix2d end_stiffness() const;
 
-  /// Number of clamped-clamped natural frequencies of the segment strictly below omega.
+  /// Number of clamped-clamped natural frequencies of the segment strictly below omega (saturating at 2^28).
   int fixed_end_count() const;
 
   /// Shape W(s) of the segment for end displacement w and end slope theta at s = ell.

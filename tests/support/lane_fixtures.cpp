@@ -29,7 +29,10 @@ void expect_results_identical(const LaneResults& got, const LaneResults& ref) {
   EXPECT_EQ(got.final_eta, ref.final_eta);
   EXPECT_EQ(got.final_eta_dot, ref.final_eta_dot);
   EXPECT_EQ(got.approach, ref.approach);
-  EXPECT_EQ(std::memcmp(got.impacts.data(), ref.impacts.data(), ref.impacts.size() * sizeof(ImpactRecord)), 0);
+  ASSERT_EQ(got.impacts.size(), ref.impacts.size());
+  if (!ref.impacts.empty()) { // memcmp of an empty vector's null data() is undefined
+    EXPECT_EQ(std::memcmp(got.impacts.data(), ref.impacts.data(), ref.impacts.size() * sizeof(ImpactRecord)), 0);
+  }
 }
 
 } // namespace vs::test
