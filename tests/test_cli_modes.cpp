@@ -379,7 +379,7 @@ void expect_rejected(const BadCase& c, const std::string& out_name = "out.h5", c
 }
 
 TEST(CliModesBadInput, NegativeThickness) {
-  expect_rejected({"beam1.h=-1", {"modes", "--set", "beam1.h=-1"}, {"beam1.h", "-1", "> 0"}});
+  expect_rejected({"beam1.h=-1", {"modes", "--set", "beam1.h=-1"}, {"beam1.h", "-1", "[1e-06, 10]"}});
 }
 
 TEST(CliModesBadInput, ContactOffTheBody) {

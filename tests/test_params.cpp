@@ -113,12 +113,12 @@ TEST(ParamInput, UnknownPresetListsTheKnownOnes) {
 
 TEST(ParamInput, TomlRoundTripIsExact) {
   Params p = vs::paper2007();
-  p.beam1.E = 0.1 + 0.2;
+  p.beam1.E = 1e6 * (0.1 + 0.2);
   p.beam1.h = std::nextafter(3.02e-3, 1.0);
-  p.beam2.E = 7.1e20;
+  p.beam2.E = std::nextafter(1e13, 0.0);
   p.beam2.L = 1.0 / 3;
   p.body.J = 2.786e-6 * (1 + 3e-16);
-  p.body.m = 1e-300;
+  p.body.m = 1e-9;
   p.contact.k = 0;
   p.contact.a = p.body.Lm;
   p.contact.c = -2.0 / 3 * 1e-5;
@@ -231,6 +231,21 @@ TEST(ParamInput, InvalidValuesNameKeyAndValue) {
   }
 }
 
+// Values that passed a bare > 0 check but overflow or underflow the modal solver (it failed with "cannot bracket
+// mode 1", naming no key) are refused by the key's range, named with the value and the range.
+TEST(ParamInput, ExtremeValuesAreRefusedWithTheirRange) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"beam1.E=1e308", "beam1.E = 1e+308: must be in ["},
+      {"beam2.h=1e-300", "beam2.h = 1e-300: must be in ["},
+      {"body.m=1e300", "body.m = 1e+300: must be in ["},
+      {"contact.k=1e300", "contact.k = 1e+300: must be in ["},
+      {"contact.c=-1e300", "contact.c = -1e+300: must be in ["}};
+  for (const auto& [set, prefix] : cases) {
+    const std::string msg = set_error({set});
+    EXPECT_EQ(msg.rfind(prefix, 0), 0u) << set << ": " << msg;
+  }
+}
+
 TEST(ParamInput, BoundaryValuesAreAccepted) {
   const Params p = load_params(
       "", "", {"contact.a=0", "contact.c=-1e-5", "contact.k=0", "damping.xi0=0", "model.modes=1", "beam1.E=+7e10"});
@@ -243,7 +258,7 @@ TEST(ParamInput, BoundaryValuesAreAccepted) {
 TEST(ParamValidate, MessageNamesKeyValueRangeAndUnit) {
   Params p = vs::paper2007();
   p.beam1.h = -0.001;
-  EXPECT_EQ(param_error([&] { vs::validate(p); }), "beam1.h = -0.001: must be > 0 (m)");
+  EXPECT_EQ(param_error([&] { vs::validate(p); }), "beam1.h = -0.001: must be in [1e-06, 10] (m)");
   p = vs::paper2007();
   p.contact.a = 0.03;
   EXPECT_EQ(param_error([&] { vs::validate(p); }), "contact.a = 0.03: must be in [0, body.Lm] = [0, 0.0254] (m)");

@@ -25,13 +25,15 @@ struct Draft {
   std::optional<double> kstar;
 };
 
-// The values a key accepts.
-enum class Rule { Positive, NonNegative, Finite, OnBody, DampingRatio, ModeCount };
+// The values a key accepts: a closed range [lo, hi] (its ends physically sane and far from overflow in the modal
+// solver), a point on the body, a damping ratio or a mode count.
+enum class Rule { Range, OnBody, DampingRatio, ModeCount };
 
-// One settable key: its place in the TOML file, unit, rule, exclusive partner and accessors.
+// One settable key: its place in the TOML file, unit, rule (with its range), exclusive partner and accessors.
 struct Key {
   std::string_view section, name, unit;
   Rule rule;
+  double lo, hi;                               // the range of Rule::Range
   std::string_view partner;                    // the other key of an exclusive pair, or empty
   std::optional<double> (*get)(const Params&); // nullopt where the key is not part of the resolved set
   void (*set)(Draft&, double);
@@ -49,10 +51,16 @@ template <auto Part, auto Field> void set_field(Draft& d, double v) {
   (d.p.*Part).*Field = v;
 }
 
-// The key of a plain double member p.*Part.*Field.
+// The key of a plain double member p.*Part.*Field with values in [lo, hi].
+template <auto Part, auto Field>
+constexpr Key field(std::string_view section, std::string_view name, std::string_view unit, double lo, double hi) {
+  return Key{section, name, unit, Rule::Range, lo, hi, {}, &get_field<Part, Field>, &set_field<Part, Field>};
+}
+
+// The key of a plain double member p.*Part.*Field checked by a rule without a range.
 template <auto Part, auto Field>
 constexpr Key field(std::string_view section, std::string_view name, std::string_view unit, Rule rule) {
-  return Key{section, name, unit, rule, {}, &get_field<Part, Field>, &set_field<Part, Field>};
+  return Key{section, name, unit, rule, 0, 0, {}, &get_field<Part, Field>, &set_field<Part, Field>};
 }
 
 // The excitation amplitude if it is held as the given kind.
@@ -60,43 +68,45 @@ std::optional<double> amplitude_as(const Params& p, AmplitudeKind kind) {
   return p.excitation.kind == kind ? std::optional(p.excitation.value) : std::nullopt;
 }
 
-// Every key, grouped by section in file order.
+// Every key, grouped by section in file order. The ranges hold every real material and test rig (rubber to diamond,
+// micrometres to 100 m) and keep the modal solver's products (E b h^3, omega^2 m, ...) far inside double range.
 constexpr std::array kKeys{
-    field<&Params::beam1, &Beam::E>("beam1", "E", "Pa", Rule::Positive),
-    field<&Params::beam1, &Beam::rho>("beam1", "rho", "kg/m^3", Rule::Positive),
-    field<&Params::beam1, &Beam::b>("beam1", "b", "m", Rule::Positive),
-    field<&Params::beam1, &Beam::h>("beam1", "h", "m", Rule::Positive),
-    field<&Params::beam1, &Beam::L>("beam1", "L", "m", Rule::Positive),
-    field<&Params::beam2, &Beam::E>("beam2", "E", "Pa", Rule::Positive),
-    field<&Params::beam2, &Beam::rho>("beam2", "rho", "kg/m^3", Rule::Positive),
-    field<&Params::beam2, &Beam::b>("beam2", "b", "m", Rule::Positive),
-    field<&Params::beam2, &Beam::h>("beam2", "h", "m", Rule::Positive),
-    field<&Params::beam2, &Beam::L>("beam2", "L", "m", Rule::Positive),
-    field<&Params::body, &Body::Lm>("body", "Lm", "m", Rule::Positive),
-    field<&Params::body, &Body::m>("body", "m", "kg", Rule::Positive),
-    field<&Params::body, &Body::J>("body", "J", "kg m^2", Rule::Positive),
-    Key{"contact", "k", "N/m", Rule::NonNegative, "kstar", &get_field<&Params::contact, &Contact::k>,
+    field<&Params::beam1, &Beam::E>("beam1", "E", "Pa", 1e5, 1e13),
+    field<&Params::beam1, &Beam::rho>("beam1", "rho", "kg/m^3", 1, 1e5),
+    field<&Params::beam1, &Beam::b>("beam1", "b", "m", 1e-6, 10),
+    field<&Params::beam1, &Beam::h>("beam1", "h", "m", 1e-6, 10),
+    field<&Params::beam1, &Beam::L>("beam1", "L", "m", 1e-4, 100),
+    field<&Params::beam2, &Beam::E>("beam2", "E", "Pa", 1e5, 1e13),
+    field<&Params::beam2, &Beam::rho>("beam2", "rho", "kg/m^3", 1, 1e5),
+    field<&Params::beam2, &Beam::b>("beam2", "b", "m", 1e-6, 10),
+    field<&Params::beam2, &Beam::h>("beam2", "h", "m", 1e-6, 10),
+    field<&Params::beam2, &Beam::L>("beam2", "L", "m", 1e-4, 100),
+    field<&Params::body, &Body::Lm>("body", "Lm", "m", 1e-6, 100),
+    field<&Params::body, &Body::m>("body", "m", "kg", 1e-9, 1e6),
+    field<&Params::body, &Body::J>("body", "J", "kg m^2", 1e-18, 1e6),
+    Key{"contact", "k", "N/m", Rule::Range, 0, 1e13, "kstar", &get_field<&Params::contact, &Contact::k>,
         [](Draft& d, double v) {
           d.p.contact.k = v;
           d.kstar.reset();
         }},
-    Key{"contact", "kstar", "", Rule::NonNegative, "k",
+    Key{"contact", "kstar", "", Rule::Range, 0, 1e6, "k",
         [](const Params&) -> std::optional<double> { return std::nullopt; }, [](Draft& d, double v) { d.kstar = v; }},
     field<&Params::contact, &Contact::a>("contact", "a", "m", Rule::OnBody),
-    field<&Params::contact, &Contact::c>("contact", "c", "m", Rule::Finite),
+    field<&Params::contact, &Contact::c>("contact", "c", "m", -1, 1),
     field<&Params::damping, &Damping::xi0>("damping", "xi0", "", Rule::DampingRatio),
     field<&Params::damping, &Damping::xi1>("damping", "xi1", "", Rule::DampingRatio),
-    Key{"excitation", "accel", "m/s^2", Rule::Positive, "disp",
+    Key{"excitation", "accel", "m/s^2", Rule::Range, 1e-6, 1e6, "disp",
         [](const Params& p) { return amplitude_as(p, AmplitudeKind::Acceleration); },
         [](Draft& d, double v) {
           d.p.excitation = {AmplitudeKind::Acceleration, v};
         }},
-    Key{"excitation", "disp", "m", Rule::Positive, "accel",
+    Key{"excitation", "disp", "m", Rule::Range, 1e-12, 1, "accel",
         [](const Params& p) { return amplitude_as(p, AmplitudeKind::Displacement); },
         [](Draft& d, double v) {
           d.p.excitation = {AmplitudeKind::Displacement, v};
         }},
-    Key{"model", "modes", "", Rule::ModeCount, "", [](const Params& p) -> std::optional<double> { return p.modes; },
+    Key{"model", "modes", "", Rule::ModeCount, 0, 0, "",
+        [](const Params& p) -> std::optional<double> { return p.modes; },
         [](Draft& d, double v) { d.p.modes = static_cast<int>(v); }},
 };
 
@@ -162,16 +172,8 @@ std::string mode_range() {
 void check(const Key& key, double v, const Params& p) {
   const auto fail = [&](const std::string& what) { reject(key, number_text(v), what); };
   switch (key.rule) {
-  case Rule::Positive:
-    if (!(v > 0)) fail("must be > 0");
-    if (!std::isfinite(v)) fail("must be finite");
-    break;
-  case Rule::NonNegative:
-    if (!(v >= 0)) fail("must be >= 0");
-    if (!std::isfinite(v)) fail("must be finite");
-    break;
-  case Rule::Finite:
-    if (!std::isfinite(v)) fail("must be finite");
+  case Rule::Range:
+    if (!(v >= key.lo && v <= key.hi)) fail("must be in [" + number_text(key.lo) + ", " + number_text(key.hi) + "]");
     break;
   case Rule::OnBody:
     if (!(v >= 0 && v <= p.body.Lm)) fail("must be in [0, body.Lm] = [0, " + number_text(p.body.Lm) + "]");
