@@ -18,6 +18,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Boost REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS src/model/*.cpp src/io/*.cpp src/sweep/*.cpp kernels/*.cpp)
 add_library(vibrosweep_core STATIC ${CORE_SOURCES})
@@ -25,7 +26,7 @@ add_library(vibrosweep_core STATIC ${CORE_SOURCES})
 get_target_property(XSIMD_INCLUDE_DIRS xsimd INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(vibrosweep_core PUBLIC src ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS}
                            ${XSIMD_INCLUDE_DIRS})
-target_link_libraries(vibrosweep_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
+target_link_libraries(vibrosweep_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                       ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 # One translation unit per instruction set; kernels/run_lanes.cpp picks among them at run time. No FMA contraction in
 # them (g++ contracts by default): their per-lane arithmetic rounds as the scalar reference does.

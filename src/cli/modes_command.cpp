@@ -3,6 +3,7 @@
 #include "cli/param_options.hpp"
 #include "io/h5file.hpp"
 #include "io/modal_h5.hpp"
+#include "io/modes_json.hpp"
 #include "model/excited_modes.hpp"
 #include "model/modes.hpp"
 #include "model/param_input.hpp"
@@ -24,43 +25,11 @@ struct ModesOptions {
   int grid = 401;
 };
 
-std::string json_array(const std::vector<double>& v, double scale = 1) {
-  std::string s = "[";
-  char buf[32];
-  for (size_t i = 0; i < v.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%s%.17g", i ? ", " : "", v[i] * scale);
-    s += buf;
-  }
-  return s + "]";
-}
-
 // Per mode of state s: 1 when the excitation can reach it (model/excited_modes.hpp), 0 when a sweep leaves it out.
 std::vector<int> excited_flags(const ModeSubset& keep, int s, int n) {
   std::vector<int> f(n, 0);
   for (int i : keep.keep[s]) f[i] = 1;
   return f;
-}
-
-void print_json(const ModeSet& ms) {
-  const ModeSubset keep = excited_modes(ms.modal());
-  std::printf("{\"omega1_rad_s\": %.17g, \"k_b\": %.17g, \"L\": %.17g, \"modes\": %d, \"states\": [", ms.omega1, ms.k_b,
-              ms.params.total_length(), ms.params.modes);
-  for (int s = 0; s < 2; ++s) {
-    const StateModes& st = ms.state[s];
-    std::printf("%s{\"omega_star\": %s, \"omega_rad_s\": %s, \"gamma\": %s, \"psi\": %s, \"excited\": [", s ? ", " : "",
-                json_array(st.omega, 1 / ms.omega1).c_str(), json_array(st.omega).c_str(), json_array(st.gamma).c_str(),
-                json_array(st.psi).c_str());
-    const std::vector<int> f = excited_flags(keep, s, ms.params.modes);
-    for (size_t i = 0; i < f.size(); ++i) std::printf("%s%s", i ? ", " : "", f[i] ? "true" : "false");
-    std::printf("], \"orthonormality_error\": %.3g}", ms.orthonormality_error(s));
-  }
-  std::printf("], \"T01\": [");
-  for (int p = 0; p < ms.T01.rows(); ++p) {
-    std::vector<double> row(ms.T01.cols());
-    for (int q = 0; q < ms.T01.cols(); ++q) row[q] = ms.T01(p, q);
-    std::printf("%s%s", p ? ", " : "", json_array(row).c_str());
-  }
-  std::printf("]}\n");
 }
 
 const char* symmetry_label(Symmetry s) {
@@ -106,7 +75,7 @@ Command add_modes_command(CLI::App& app) {
             if (!opt->out.empty()) check_output_is_no_input(opt->out, {{"--config", opt->params.config}});
             const ModeSet ms = solve_modes(p);
             if (opt->json)
-              print_json(ms);
+              std::printf("%s\n", modes_json(ms).c_str());
             else
               print_table(ms);
             if (!opt->out.empty()) write_modal_h5(opt->out, ms, opt->grid, to_toml(p));
