@@ -50,7 +50,6 @@ bool choose_modes(const RunOptions& run, Params& p, const std::vector<double>& g
   src = run.modal(largest);
   std::vector<double> pilot;
   for (size_t i : pilot_indices(grid.size(), cfg.pilot)) pilot.push_back(grid[i]);
-  install_stop_handlers();
   sel = select_modes(src.model, lanes_for(p, src.model.omega1, pilot), spec, cfg, stop_requested());
   if (sel.chosen == 0) return false;
   p.modes = sel.chosen;

@@ -3,6 +3,7 @@
 #include "cli/mpi_world.hpp"
 #include "cli/param_options.hpp"
 #include "cli/provenance.hpp"
+#include "cli/terminal.hpp"
 #include "io/h5file.hpp"
 #include "model/param_input.hpp"
 
@@ -53,7 +54,9 @@ int run_program(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  vs::cli::install_stop_handlers(); // first: a signal at any later moment stops the run cleanly (exit 128 + signal)
   vs::cli::start_world(argc, argv);
+  vs::cli::install_stop_handlers(); // again, in case MPI_Init replaced them
   const int code = run_program(argc, argv);
   vs::cli::end_world();
   return code;

@@ -149,7 +149,6 @@ Command add_map_command(CLI::App& app) {
             const SweepJob row_shape = row_job(0, src.model); // the rows' kernel and grid: their parts
             if (world().rank != 0) { // an MPI worker: the cells rank 0 deals, into its parts directory
               if (const int status = share_status(0); status != 0) return status;
-              install_stop_handlers();
               PartRequester source(1);
               double busy = 0;
               while (const std::optional<Ticket> t = source.next_ticket()) {
@@ -160,6 +159,10 @@ Command add_map_command(CLI::App& app) {
               }
               gather_on_root(busy);
               return stop_requested().load() ? 128 + stop_signal() : 0;
+            }
+            if (stop_requested().load()) { // stopped before any work: nothing written
+              share_status(128 + stop_signal());
+              return 128 + stop_signal();
             }
             std::unique_ptr<MapPartsDir> dir;
             try {
@@ -177,7 +180,6 @@ Command add_map_command(CLI::App& app) {
                 plan.push_back({static_cast<int64_t>(r), c});
                 done -= c.width();
               }
-            install_stop_handlers();
             ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
             const auto t0 = std::chrono::steady_clock::now();
             auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };

@@ -1,6 +1,7 @@
 // `vibrosweep modes`: the modal precomputation, as a table, as JSON, or as the HDF5 modal-data file.
 #include "cli/commands.hpp"
 #include "cli/param_options.hpp"
+#include "cli/terminal.hpp"
 #include "io/h5file.hpp"
 #include "io/modal_h5.hpp"
 #include "io/modes_json.hpp"
@@ -74,6 +75,7 @@ Command add_modes_command(CLI::App& app) {
             if (!opt->out.empty()) check_writable(opt->out);
             if (!opt->out.empty()) check_output_is_no_input(opt->out, {{"--config", opt->params.config}});
             const ModeSet ms = solve_modes(p);
+            if (stop_requested().load()) return 128 + stop_signal(); // nothing printed or written
             if (opt->json)
               std::printf("%s\n", modes_json(ms).c_str());
             else

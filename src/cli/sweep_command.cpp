@@ -187,7 +187,6 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
 /// An MPI rank other than 0: computes the parts rank 0 deals it, into rank 0's parts directory.
 int run_worker(const SweepJob& job, const SweepRunInfo& info, const std::string& out) {
   if (const int status = share_status(0); status != 0) return status; // rank 0 refused the run and said why
-  install_stop_handlers();
   SweepPartsWriter writer(out, job, info.identity);
   PartRequester source(job.rows());
   const JobOutcome run = run_parts(job, writer, source, job.slice.width() * job.rows(), 0, stop_requested(), nullptr);
@@ -200,6 +199,10 @@ int run_worker(const SweepJob& job, const SweepRunInfo& info, const std::string&
 int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::string& out, bool resume, int compress,
                   bool quiet, bool full_bands) {
   if (world().rank != 0) return run_worker(job, info, out);
+  if (stop_requested().load()) { // stopped before any work: nothing written
+    share_status(128 + stop_signal());
+    return 128 + stop_signal();
+  }
   std::unique_ptr<SweepPartsDir> dir;
   try {
     dir = std::make_unique<SweepPartsDir>(out, job, info, resume);
@@ -209,7 +212,6 @@ int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::stri
   }
   share_status(0);
   SweepPartsDir& parts = *dir;
-  install_stop_handlers();
   ProgressBar bar(quiet, job.spec.kernel.transient + job.spec.kernel.record, "lane-periods");
   const ProgressFn progress = [&](int64_t d, int64_t t, double s) { bar.update(d, t, s); };
   const std::vector<ColumnRange> plan = plan_parts(job, parts);

@@ -3,6 +3,7 @@
 #include "cli/param_options.hpp"
 #include "cli/provenance.hpp"
 #include "cli/run_options.hpp"
+#include "cli/terminal.hpp"
 #include "io/h5file.hpp"
 #include "io/trace_h5.hpp"
 #include "model/param_input.hpp"
@@ -44,6 +45,7 @@ Command add_trace_command(CLI::App& app) {
             const auto t0 = std::chrono::steady_clock::now();
             const Trace tr = run_trace(src.model, lane, spec.kernel);
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (stop_requested().load()) return 128 + stop_signal(); // nothing written
             write_trace_h5(opt->out, src.model, lane, spec.kernel, tr, to_toml(p), provenance(seconds, false));
             std::fprintf(stderr, "%zu samples, %zu switches, %zu impacts recorded\n", tr.time_star.size(),
                          tr.switch_time_star.size(), tr.impacts.impacts.size());
