@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <numbers>
 #include <stdexcept>
 #include <type_traits>
@@ -91,6 +92,8 @@ int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
   std::vector<char> ran(blocks, 0);
   std::atomic<int64_t> done{0};
   auto first_lane = [&](int blk) { return std::min(n, blk * W); };
+  std::exception_ptr failure; // the first exception of any thread: rethrown after the region, never across it
+  std::atomic<bool> failed{false};
   // Full batches, the tail as one batch padded with copies of its last lane: a lane's arithmetic is then the same
   // wherever it stands in the call, so results do not depend on how a run is cut into calls.
 #pragma omp parallel
@@ -99,27 +102,34 @@ int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
     const bool reporter = report && omp_get_thread_num() == 0;
 #pragma omp for schedule(dynamic, 1)
     for (int blk = 0; blk < blocks; ++blk) {
-      if (stop && stop->load(std::memory_order_relaxed)) continue;
-      const int first = first_lane(blk), width = std::min(W, n - first);
-      b.init(km, lanes.data() + first, starts ? starts->data() + first : nullptr, width, W, cfg);
-      b.exp_sincos = batch_math;
-      batch(km, b, cfg, ph);
-      g_batch_calls.fetch_add(b.batch_calls, std::memory_order_relaxed);
-      std::vector<ImpactRecord>& mine = per_block[blk];
-      size_t total = 0;
-      for (int l = 0; l < width; ++l) total += static_cast<size_t>(b.count[l]);
-      mine.reserve(total);
-      for (int l = 0; l < width; ++l) {
-        const auto* begin = b.impacts.data() + static_cast<size_t>(l) * b.capacity;
-        mine.insert(mine.end(), begin, begin + b.count[l]);
-        counts[first + l] = b.count[l];
-        kernel::collect_lane(b, l, first + l, N, cfg, out);
+      if ((stop && stop->load(std::memory_order_relaxed)) || failed.load(std::memory_order_relaxed)) continue;
+      try {
+        const int first = first_lane(blk), width = std::min(W, n - first);
+        b.init(km, lanes.data() + first, starts ? starts->data() + first : nullptr, width, W, cfg);
+        b.exp_sincos = batch_math;
+        batch(km, b, cfg, ph);
+        g_batch_calls.fetch_add(b.batch_calls, std::memory_order_relaxed);
+        std::vector<ImpactRecord>& mine = per_block[blk];
+        size_t total = 0;
+        for (int l = 0; l < width; ++l) total += static_cast<size_t>(b.count[l]);
+        mine.reserve(total);
+        for (int l = 0; l < width; ++l) {
+          const auto* begin = b.impacts.data() + static_cast<size_t>(l) * b.capacity;
+          mine.insert(mine.end(), begin, begin + b.count[l]);
+          counts[first + l] = b.count[l];
+          kernel::collect_lane(b, l, first + l, N, cfg, out);
+        }
+        ran[blk] = 1;
+        const int64_t d = done.fetch_add(width, std::memory_order_relaxed) + width;
+        if (reporter) control->progress(d);
+      } catch (...) {
+#pragma omp critical(vs_run_lanes_failure)
+        if (!failure) failure = std::current_exception();
+        failed.store(true);
       }
-      ran[blk] = 1;
-      const int64_t d = done.fetch_add(width, std::memory_order_relaxed) + width;
-      if (reporter) control->progress(d);
     }
   }
+  if (failure) std::rethrow_exception(failure);
   // The lanes run: the blocks before the first one not run (all that ran, as blocks are handed out in order).
   int prefix = 0;
   while (prefix < blocks && ran[prefix]) ++prefix;

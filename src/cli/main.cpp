@@ -8,6 +8,7 @@
 #include "model/param_input.hpp"
 
 #include <iostream>
+#include <new>
 #include <vector>
 
 namespace {
@@ -45,6 +46,10 @@ int run_program(int argc, char** argv) {
     return report(e.what(), 2, false);
   } catch (const vs::cli::UsageError& e) {
     return report(e.what(), 2, true);
+  } catch (const std::bad_alloc&) { // the limits keep inputs inside memory; this is a machine with less than that
+    return report("out of memory: the run needs more memory than this process can get (lower the lanes per part "
+                  "with --part-lanes, --record or --threads)",
+                  1, false);
   } catch (const std::exception& e) {
     return report((std::string("error: ") + e.what()).c_str(), 1, false);
   }

@@ -36,7 +36,10 @@ struct Axis {
 const char* const kMapKeys[] = {"contact.k", "contact.kstar",    "damping.xi1",     "contact.a",
                                 "beam1.h",   "excitation.accel", "excitation.disp", "contact.c"};
 
-Axis parse_axis(const std::string& text, const char* option, const char* expect_key) {
+// Largest --y COUNT: each row is at least one part file, and for a structural key a modal solve.
+constexpr double kMaxMapRows = 1e5;
+
+Axis parse_axis(const std::string& text, const char* option, const char* expect_key, double max_count) {
   const auto colon = text.find(':');
   if (colon == std::string::npos)
     throw UsageError(std::string(option) + " = '" + text + "': expected KEY:MIN:MAX:COUNT");
@@ -53,9 +56,9 @@ Axis parse_axis(const std::string& text, const char* option, const char* expect_
                        "excitation.accel, excitation.disp, contact.c");
   }
   try {
-    a.values = parse_omega_grid(text.substr(colon + 1));
+    a.values = parse_omega_grid(text.substr(colon + 1), option, max_count);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string(option) + ": " + e.what());
+    throw UsageError(e.what());
   }
   a.structural = a.key == "contact.k" || a.key == "contact.kstar" || a.key == "contact.a" || a.key == "beam1.h";
   return a;
@@ -100,8 +103,11 @@ Command add_map_command(CLI::App& app) {
   return {sub, [opt]() {
             const Params p = opt->params.load();
             SweepSpec spec = opt->run.spec();
-            const Axis x = parse_axis(opt->x, "--x", "omega");
-            const Axis y = parse_axis(opt->y, "--y", nullptr);
+            const Axis x = parse_axis(opt->x, "--x", "omega", kMaxRunLanes);
+            const Axis y = parse_axis(opt->y, "--y", nullptr, kMaxMapRows);
+            if (static_cast<double>(x.values.size()) * static_cast<double>(y.values.size()) > kMaxRunLanes)
+              throw UsageError("--x NX x --y NY = " + std::to_string(x.values.size()) + " x " +
+                               std::to_string(y.values.size()) + " cells: must be at most " + count_text(kMaxRunLanes));
             for (double w : x.values) check_omega(w, "--x");
             if (opt->analysis.pmax < 1 || opt->analysis.pmax > 1024)
               throw UsageError("--pmax = " + std::to_string(opt->analysis.pmax) + ": must be in [1, 1024]");
@@ -140,11 +146,13 @@ Command add_map_command(CLI::App& app) {
               info.identity = job_identity(row_job(0, src.model), base) + axis;
               for (double v : y.values) info.identity += std::to_string(v) + " ";
             }
-            // Rows' modes, solved once per row a rank computes (structural keys only).
-            std::vector<std::optional<SweepJob>> jobs(ny);
+            // The job of the row being computed (for a structural key with its own modes); rows are dealt in order,
+            // so one is kept at a time: memory does not grow with the rows.
+            std::optional<SweepJob> job;
+            int64_t job_row = -1;
             auto job_of = [&](int64_t r) -> const SweepJob& {
-              if (!jobs[r]) jobs[r] = row_job(r, y.structural ? solve_modes(rows[r]).modal() : src.model);
-              return *jobs[r];
+              if (job_row != r) job = row_job(r, y.structural ? solve_modes(rows[r]).modal() : src.model), job_row = r;
+              return *job;
             };
             const SweepJob row_shape = row_job(0, src.model); // the rows' kernel and grid: their parts
             if (world().rank != 0) { // an MPI worker: the cells rank 0 deals, into its parts directory

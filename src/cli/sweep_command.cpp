@@ -144,6 +144,11 @@ std::optional<int> prepare_job(SweepOptions& o, SweepJob& job, SweepRunInfo& inf
     throw UsageError("--precision auto: not with --continuation (each step starts from the previous one)");
   const Chain chain = parse_chain(o.chain);
   const std::vector<double> chain_values = chain.values.empty() ? std::vector<double>{0} : chain.values;
+  if (const double lanes = static_cast<double>(spec.omega_star.size()) * o.starts * chain_values.size();
+      lanes > kMaxRunLanes)
+    throw UsageError("frequencies x --starts x --chain values = " + std::to_string(spec.omega_star.size()) + " x " +
+                     std::to_string(o.starts) + " x " + std::to_string(chain_values.size()) + " = " +
+                     count_text(lanes) + " lanes: must be at most " + count_text(kMaxRunLanes));
   job.slice = parse_slice(o.lanes, static_cast<int64_t>(spec.omega_star.size()));
   if (job.auto_precision && !o.lanes.empty() &&
       (job.slice.first % 64 != 0 ||

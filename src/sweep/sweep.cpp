@@ -8,6 +8,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <utility>
 
@@ -84,17 +85,26 @@ LaneResults lane_of(const LaneResults& r, int64_t c, int N, const KernelConfig& 
   return o;
 }
 
-std::vector<double> parse_omega_grid(const std::string& text) {
+std::string count_text(double n) {
+  const double e = std::round(std::log10(n));
+  if (e >= 1 && n == std::pow(10.0, e)) return "1e" + std::to_string(static_cast<int>(e));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f", n);
+  return buf;
+}
+
+std::vector<double> parse_omega_grid(const std::string& text, const std::string& option, double max_count) {
   const auto parts = split(text, ':');
-  if (parts.size() != 3) throw std::invalid_argument("--omega = '" + text + "': expected MIN:MAX:COUNT");
-  const double lo = parse_number(parts[0], "--omega MIN"), hi = parse_number(parts[1], "--omega MAX");
+  if (parts.size() != 3) throw std::invalid_argument(option + " = '" + text + "': expected MIN:MAX:COUNT");
+  const double lo = parse_number(parts[0], option + " MIN"), hi = parse_number(parts[1], option + " MAX");
   if (!std::isfinite(lo) || !std::isfinite(hi))
-    throw std::invalid_argument("--omega = '" + text + "': MIN and MAX must be finite numbers");
-  const double count = parse_number(parts[2], "--omega COUNT");
-  if (!(count >= 1) || count != std::floor(count) || count > 1e8)
-    throw std::invalid_argument("--omega COUNT = " + parts[2] + ": must be an integer in [1, 1e8]");
+    throw std::invalid_argument(option + " = '" + text + "': MIN and MAX must be finite numbers");
+  const double count = parse_number(parts[2], option + " COUNT");
+  if (!(count >= 1) || count != std::floor(count) || count > max_count)
+    throw std::invalid_argument(option + " COUNT = " + parts[2] + ": must be an integer in [1, " +
+                                count_text(max_count) + "]");
   if (count > 1 && !(hi > lo))
-    throw std::invalid_argument("--omega = '" + text + "': MAX must be greater than MIN when COUNT > 1");
+    throw std::invalid_argument(option + " = '" + text + "': MAX must be greater than MIN when COUNT > 1");
   const auto n = static_cast<int64_t>(count);
   std::vector<double> w(n);
   for (int64_t i = 0; i < n; ++i) w[i] = n == 1 ? lo : lo + (hi - lo) * static_cast<double>(i) / (n - 1);

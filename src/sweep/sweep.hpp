@@ -33,8 +33,17 @@ struct SweepResult {
 /// Progress report: lanes finished so far, of total, after `seconds`.
 using ProgressFn = std::function<void(int64_t done, int64_t total, double seconds)>;
 
-/// Parses "MIN:MAX:COUNT" (inclusive, evenly spaced) into omega* values; throws std::invalid_argument.
-std::vector<double> parse_omega_grid(const std::string& text);
+/// Largest number of lanes of one run (sweep: grid x starts x chain values; map: cells), from the disk a run needs
+/// (docs/reliability.md).
+inline constexpr double kMaxRunLanes = 1e8;
+
+/// A count as a limit is written: 1e8 for a power of ten, else its digits.
+std::string count_text(double n);
+
+/// Parses "MIN:MAX:COUNT" (inclusive, evenly spaced, COUNT <= max_count) into values; throws std::invalid_argument
+/// naming `option`.
+std::vector<double> parse_omega_grid(const std::string& text, const std::string& option = "--omega",
+                                     double max_count = kMaxRunLanes);
 
 /// Parses "a,b,c" into numbers; throws std::invalid_argument naming `option`.
 std::vector<double> parse_number_list(const std::string& text, const std::string& option);
