@@ -242,6 +242,11 @@ int run_sweep_job(const SweepJob& job, const SweepRunInfo& info, const std::stri
                  "ones after a few Lyapunov times, so impacts there are not reproducible: use "
                  "--precision double for chaotic bands\n",
                  static_cast<long long>(r.class_lanes[kLabelChaotic]));
+  if (job.analyze && r.target_sensitive && !quiet)
+    std::fprintf(stderr,
+                 "vibrosweep: note: %lld lanes are chaotic, quasi-periodic, unresolved, grazing or near a bifurcation: "
+                 "their impacts may differ between instruction sets (--target; docs/reliability.md)\n",
+                 static_cast<long long>(r.target_sensitive));
   if (job.analyze && job.starts > 1 && !quiet)
     std::printf("%lld of %lld frequencies have coexisting attractors (/starts)\n",
                 static_cast<long long>(r.groups_multi), static_cast<long long>(r.groups));

@@ -386,6 +386,9 @@ void merge_labels_and_bands(H5Writer& w, const std::vector<Input>& in, InputFile
         code = f.read_slab<int32_t>("/label_code", from, width);
         period = f.read_slab<int32_t>("/period", from, width);
         q = f.read_slab<int32_t>("/impacts_per_cycle", from, width);
+        const std::vector<int32_t> flip = f.read_slab<int32_t>("/bifurcation_flag", from, width);
+        const std::vector<int32_t> graze = f.read_slab<int32_t>("/grazing_flag", from, width);
+        for (int64_t j = 0; j < width; ++j) res.target_sensitive += is_sensitive(code[j], flip[j], graze[j]);
       }
       const std::vector<double> segment_omega = r == 0 ? omega(s) : std::vector<double>{};
       std::vector<std::string> labels;

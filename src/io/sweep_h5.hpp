@@ -65,6 +65,7 @@ struct MergeResult {
   int64_t failed = 0;                   ///< lanes that ran and stopped early (lane_status other than 0 and 4)
   std::vector<Band> bands;              ///< analyzed: the bands of chain value 0, start 0
   int64_t class_lanes[8] = {};          ///< analyzed: lanes per label_code, every row
+  int64_t target_sensitive = 0; ///< analyzed: lanes whose impacts may differ between instruction sets (is_sensitive)
   int64_t groups = 0, groups_multi = 0; ///< starts > 1, analyzed: frequencies (x chain values), with > 1 attractor
   bool complete = false;
 };

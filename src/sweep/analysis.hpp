@@ -75,6 +75,14 @@ void add_to_bands(std::vector<Band>& bands, double omega_star, const LaneAnalysi
 /// Consecutive lanes of equal class, in the order of the lanes.
 std::vector<Band> band_summary(const std::vector<double>& omega_star, const std::vector<LaneAnalysis>& a);
 
+/// Whether a lane's impacts may differ between instruction sets beyond rounding (docs/reliability.md): its class is
+/// quasi-periodic, chaotic or unresolved, or it grazes or is near a bifurcation. Lanes that are none of these agree
+/// to rounding between every target.
+inline bool is_sensitive(int32_t label_code, int32_t bifurcation_flag, int32_t grazing_flag) {
+  return label_code == kLabelQuasiPeriodic || label_code == kLabelChaotic || label_code == kLabelUnresolved ||
+         bifurcation_flag != kNoBifurcation || grazing_flag != 0;
+}
+
 /// The paper's name for a class: "P-1, 1 impact (n = 1 harmonic)", "P-3, 2 impacts (3/2 fractional harmonic)", ...
 std::string label_text(int32_t code, int period, int impacts);
 
