@@ -67,6 +67,10 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME sweep_runs COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
            /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_sweep_runs.py)
   set_tests_properties(sweep_runs PROPERTIES TIMEOUT 300)
+  # Full disk, early signals, sizes over the limits, allocation failure, parameter ranges (tests/python/test_hardening.py).
+  add_test(NAME hardening COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
+           /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_hardening.py)
+  set_tests_properties(hardening PROPERTIES TIMEOUT 300)
   find_program(VS_MPIRUN mpirun)
   if(VIBROSWEEP_MPI AND VS_MPIRUN)
     # mpirun -np 2 and -np 3 against the serial run, and a killed MPI run resumed (bit-identical files).

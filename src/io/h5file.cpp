@@ -5,8 +5,10 @@
 #include <hdf5_hl.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <type_traits>
@@ -18,13 +20,23 @@ static_assert(std::is_same_v<hid_t, std::int64_t>, "h5file.hpp stores HDF5 handl
 
 namespace {
 
-// Turns off HDF5's printing of its error stack; failures are reported as IoError instead.
+// Turns off HDF5's printing of its error stack on the calling thread; failures are reported as IoError instead.
 void silence_hdf5() {
-  static const bool silenced = H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0;
+  thread_local const bool silenced = H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0;
   (void)silenced;
 }
 
-// The innermost description on HDF5's error stack (the most specific reason), clearing the stack.
+// Before any other HDF5 call (the library starts on the first): no teardown at exit. After an H5Fclose that failed
+// (a full disk) HDF5 1.10 keeps the file's identifier but not its object, and its exit handler closed it again and
+// crashed; every file is closed (or its partial file deleted) by the RAII types here, so there is nothing to tear down.
+[[maybe_unused]] const bool g_hdf5_setup = [] {
+  H5dont_atexit();
+  silence_hdf5();
+  return true;
+}();
+
+// The innermost description on HDF5's error stack (the most specific reason) as one line, clearing the stack: a
+// system call's failure is its message (errno), not HDF5's multi-line dump of the call.
 std::string hdf5_reason() {
   std::string reason;
   H5Ewalk2(
@@ -35,7 +47,18 @@ std::string hdf5_reason() {
       },
       &reason);
   H5Eclear2(H5E_DEFAULT);
-  return reason.empty() ? "unknown HDF5 error" : reason;
+  if (const auto at = reason.find("errno = "); at != std::string::npos) {
+    const int code = std::atoi(reason.c_str() + at + 8);
+    if (code > 0) return std::string(std::strerror(code)) + ", errno = " + std::to_string(code);
+  }
+  std::string line;
+  for (char c : reason) // one line, whatever HDF5 wrote
+    if (!std::isspace(static_cast<unsigned char>(c)))
+      line += c;
+    else if (!line.empty() && line.back() != ' ')
+      line += ' ';
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  return line.empty() ? "unknown HDF5 error" : line;
 }
 
 // "<file>: <object>: <what>".
@@ -205,7 +228,11 @@ H5Writer::H5Writer(std::string path) : path_(std::move(path)) {
   check_writable(path_);
   partial_ = path_ + ".partial-" + std::to_string(getpid());
   file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file_ < 0) throw fail_hdf5(path_, partial_, "cannot create the partial file");
+  if (file_ < 0) { // HDF5 may have made the file before it failed to write the superblock (a full disk)
+    const IoError e = fail_hdf5(path_, partial_, "cannot create the partial file");
+    std::remove(partial_.c_str());
+    throw e;
+  }
 }
 
 H5Writer::~H5Writer() {

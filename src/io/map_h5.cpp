@@ -84,12 +84,17 @@ MapPartsDir::MapPartsDir(const std::string& out, const MapRunInfo& info, bool re
     : dir_(out, info.identity, kMapJobSchema, resume), out_(out), info_(info) {
   for (size_t r = 0; r < info.y.size(); ++r) rows_.push_back(std::make_unique<RowStore>(*this, static_cast<int>(r)));
   if (!resume) {
-    H5Writer w(dir_.job_file());
-    w.write_vector("/x", std::span<const double>(info.x));
-    w.write_vector("/y", std::span<const double>(info.y));
-    w.set_string_attr("/", "identity", info.identity);
-    w.set_provenance(kMapJobSchema);
-    w.commit();
+    try {
+      H5Writer w(dir_.job_file());
+      w.write_vector("/x", std::span<const double>(info.x));
+      w.write_vector("/y", std::span<const double>(info.y));
+      w.set_string_attr("/", "identity", info.identity);
+      w.set_provenance(kMapJobSchema);
+      w.commit();
+    } catch (...) { // a fresh directory without its job file (a full disk) holds nothing to resume
+      dir_.remove();
+      throw;
+    }
   }
   scan();
 }

@@ -48,8 +48,17 @@ SweepPartsDir::SweepPartsDir(const std::string& out, const SweepJob& job, const 
 SweepPartsDir::SweepPartsDir(const std::string& out, const SweepJob& job, const SweepRunInfo& info, bool resume,
                              bool from_output)
     : dir_(out, info.identity, "vibrosweep-sweep-job-1", resume && !from_output), identity_(info.identity), job_(job) {
+  // A fresh directory whose job file cannot be written (a full disk) is not left behind: it holds nothing to resume.
+  const auto write_job = [&] {
+    try {
+      write_sweep_info(dir_.job_file(), job, info);
+    } catch (...) {
+      dir_.remove();
+      throw;
+    }
+  };
   if (from_output) { // the stopped run's file becomes the first input of the parts
-    write_sweep_info(dir_.job_file(), job, info);
+    write_job();
     std::error_code ec;
     std::filesystem::rename(out, dir_.file(kPrior), ec);
     if (ec) throw IoError(out + ": cannot move into " + dir_.path() + " (" + ec.message() + ")");
@@ -58,7 +67,7 @@ SweepPartsDir::SweepPartsDir(const std::string& out, const SweepJob& job, const 
     if (f.read_int_attr("/", "slice_first") != job.slice.first || f.read_int_attr("/", "slice_last") != job.slice.last)
       throw IoError("--resume: the run in " + dir_.path() + " computes other --lanes");
   } else {
-    write_sweep_info(dir_.job_file(), job, info);
+    write_job();
   }
   scan();
 }
