@@ -1,6 +1,7 @@
 #include "model/modes.hpp"
 
 #include "model/beam_member.hpp"
+#include "model/param_input.hpp"
 #include "model/quadrature.hpp"
 
 #include <algorithm>
@@ -195,8 +196,14 @@ double mass_product(const Params& p, const ModeShape& a, const ModeShape& b) {
 ModeSet solve_modes(const Params& p) {
   ModeSet ms;
   ms.params = p;
-  ms.state[0] = solve_state(p, 0);
-  ms.state[1] = solve_state(p, 1);
+  try {
+    ms.state[0] = solve_state(p, 0);
+    ms.state[1] = solve_state(p, 1);
+  } catch (const std::runtime_error& e) { // values each inside its range, but not together
+    throw ParamError(std::string(e.what()) +
+                     ": the keys that define the structure (beam1.*, beam2.*, body.*, contact.k, contact.a, "
+                     "model.modes) are each inside their range but not together; change the extreme ones");
+  }
   ms.T01 = project(p, ms.state[1].shape, ms.state[0].shape).gram;
   ms.omega1 = ms.state[0].omega.front();
   ms.k_b = static_centroid_stiffness(p);

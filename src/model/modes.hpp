@@ -47,7 +47,8 @@ struct ModeSet {
   double orthonormality_error(int s) const;             ///< max |<M phi_p, phi_q> - delta_pq| over the state's modes
 };
 
-/// Solves both states for params.modes modes each. Throws std::runtime_error if a root cannot be isolated.
+/// Solves both states for params.modes modes each. Throws ParamError (naming the structure's keys) if a root cannot
+/// be isolated or a mode is not resolved.
 ModeSet solve_modes(const Params& p);
 
 /// Static stiffness at the centroid to a centroid force in S0 (N/m): k_b of MODEL.md.

@@ -156,6 +156,10 @@ def test_values_outside_the_parameter_ranges_name_key_value_and_range(tmp):
         r = run(["modes", "--set", f"{key}={value}"])
         assert r.returncode == 2 and one_line(r.stderr), r.stderr
         assert r.stderr.startswith(f"vibrosweep: {key} = ") and "must be in [" in r.stderr, r.stderr
+    # Each value inside its range, but a combination the solver does not resolve (a rotary inertia that holds the body
+    # still: repeated frequencies): one line naming the structure's keys, exit 2 (it was "error: ...", exit 1).
+    r = run(["modes", "--set", "body.J=1e6", "--set", "contact.a=0"])
+    assert r.returncode == 2 and one_line(r.stderr) and "body.*" in r.stderr and "modal solver" in r.stderr, r.stderr
 
 
 def test_targets_agree_except_on_the_lanes_flagged_sensitive(tmp):
