@@ -3,6 +3,7 @@
 #include "cli/param_options.hpp"
 #include "cli/provenance.hpp"
 #include "io/h5file.hpp"
+#include "io/output_claim.hpp"
 #include "io/sweep_h5.hpp"
 
 #include <algorithm>
@@ -34,6 +35,7 @@ Command add_merge_command(CLI::App& app) {
             for (const std::string& p : opt->inputs)
               if (fs::exists(p, ec) && fs::exists(opt->out, ec) && fs::equivalent(p, opt->out, ec))
                 throw UsageError("merge: --out " + opt->out + " is one of the inputs");
+            const OutputClaim claim(opt->out); // a second merge on the same --out is refused
             MergeOptions mo;
             mo.compress = opt->compress;
             std::string info;

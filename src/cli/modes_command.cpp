@@ -5,6 +5,7 @@
 #include "io/h5file.hpp"
 #include "io/modal_h5.hpp"
 #include "io/modes_json.hpp"
+#include "io/output_claim.hpp"
 #include "model/excited_modes.hpp"
 #include "model/modes.hpp"
 #include "model/param_input.hpp"
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 
 namespace vs::cli {
@@ -74,6 +76,8 @@ Command add_modes_command(CLI::App& app) {
             const Params p = opt->params.load();
             if (!opt->out.empty()) check_writable(opt->out);
             if (!opt->out.empty()) check_output_is_no_input(opt->out, {{"--config", opt->params.config}});
+            std::optional<OutputClaim> claim; // a second run on the same --out is refused
+            if (!opt->out.empty()) claim.emplace(opt->out);
             const ModeSet ms = solve_modes(p);
             if (stop_requested().load()) return 128 + stop_signal(); // nothing printed or written
             if (opt->json)

@@ -5,6 +5,7 @@
 #include "cli/run_options.hpp"
 #include "cli/terminal.hpp"
 #include "io/h5file.hpp"
+#include "io/output_claim.hpp"
 #include "io/trace_h5.hpp"
 #include "model/param_input.hpp"
 
@@ -40,6 +41,7 @@ Command add_trace_command(CLI::App& app) {
             check_writable(opt->out);
             check_output_is_no_input(opt->out, {{"--config", opt->params.config}, {"--modal", opt->run.modal_file}});
             check_modal_overrides(opt->params, run.modal_file);
+            const OutputClaim claim(opt->out); // a second trace on the same --out is refused
             const ModalSource src = run.modal(p, opt->params.modes.empty() ? 0 : p.modes);
             const LaneSpec lane = lanes_for(p, src.model.omega1, {opt->omega}).front();
             const auto t0 = std::chrono::steady_clock::now();

@@ -1,10 +1,9 @@
 #include "io/run_dir.hpp"
 
 #include "io/h5file.hpp"
+#include "io/output_claim.hpp"
 
 #include <cerrno>
-#include <csignal>
-#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
@@ -22,20 +21,6 @@ std::string line_at(const std::string& text, size_t i) {
   const size_t a = i == 0 ? std::string::npos : text.rfind('\n', i - 1);
   const size_t start = a == std::string::npos ? 0 : a + 1;
   return text.substr(start, text.find('\n', start) - start);
-}
-
-// Deletes OUT's partial files ("OUT.partial-<pid>") whose process is gone.
-void remove_stale_partials(const std::string& out) {
-  std::error_code ec;
-  const fs::path p(out);
-  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  const std::string stem = p.filename().string() + ".partial-";
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (!name.starts_with(stem)) continue;
-    const long pid = std::strtol(name.c_str() + stem.size(), nullptr, 10);
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
-  }
 }
 
 } // namespace
