@@ -659,6 +659,8 @@ H5Reader::H5Reader(std::string path) : path_(std::move(path)) {
   const auto st = std::filesystem::status(path_, ec);
   if (!std::filesystem::exists(st)) throw IoError(path_ + ": no such file");
   if (std::filesystem::is_directory(st)) throw IoError(path_ + ": is a directory, not an HDF5 file");
+  if (!std::filesystem::is_regular_file(st)) // a FIFO blocked H5Fopen until a writer came
+    throw IoError(path_ + ": not a regular file, not an HDF5 file");
   file_ = H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file_ < 0) throw IoError(path_ + ": cannot open as an HDF5 file (" + hdf5_reason() + ")");
 }

@@ -162,6 +162,21 @@ def test_values_outside_the_parameter_ranges_name_key_value_and_range(tmp):
     assert r.returncode == 2 and one_line(r.stderr) and "body.*" in r.stderr and "modal solver" in r.stderr, r.stderr
 
 
+def test_an_hdf5_input_that_is_no_regular_file_is_refused(tmp):
+    # A FIFO as --modal blocked in H5Fopen until a writer came; a directory or a device is no HDF5 file either.
+    fifo = os.path.join(tmp, "modal.fifo")
+    os.mkfifo(fifo)
+    out = os.path.join(tmp, "o.h5")
+    for modal in (fifo, tmp, "/dev/zero"):
+        for cmd in (["sweep", "--omega", "1:2:3"] + SMALL, ["trace", "--omega", "1.5"] + SMALL):
+            r = run(cmd + ["--modal", modal, "--out", out], timeout=20)
+            assert r.returncode == 2 and one_line(r.stderr) and modal in r.stderr, (cmd, modal, r.stderr)
+            assert "regular file" in r.stderr or "directory" in r.stderr, (cmd, modal, r.stderr)
+            assert not os.path.exists(out), (cmd, modal)
+    r = run(["merge", fifo, "--out", out], timeout=20)
+    assert r.returncode == 2 and "regular file" in r.stderr and not os.path.exists(out), r.stderr
+
+
 def test_targets_agree_except_on_the_lanes_flagged_sensitive(tmp):
     # After 100 transient periods the band omega* 0.82-0.84 is chaotic: there scalar and SSE2 (rounded like each
     # other) and AVX2/AVX-512 (another order of the same operations) end with other impacts. The promise
