@@ -100,26 +100,41 @@ def test_disk_full_while_merging_keeps_the_parts_for_resume(tmp):
     same(os.path.join(r, "o.h5"), ref)
 
 
-def interrupted_early(tmp, cmd, sig, after):
-    """Runs a command, sends sig `after` seconds in (during its modal solve), returns (returncode, files left)."""
+def catches(pid, sig):
+    """Whether process pid has a handler for sig (its SigCgt mask in /proc)."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            mask = next(int(l.split()[1], 16) for l in f if l.startswith("SigCgt:"))
+    except (OSError, StopIteration):
+        return False
+    return bool(mask >> (sig - 1) & 1)
+
+
+def interrupted_early(tmp, cmd, sig, after, within):
+    """Runs a command and sends sig `after` seconds in, or later once it has a handler for it, but no later than
+    `within` seconds; returns (returncode, files left, stderr)."""
     d = tempfile.mkdtemp(dir=tmp)
     p = subprocess.Popen([CLI] + cmd + ["--out", os.path.join(d, "o.h5")], stdout=subprocess.DEVNULL,
                          stderr=subprocess.PIPE, text=True)
+    start = time.monotonic()
     time.sleep(after)
+    while not catches(p.pid, sig) and time.monotonic() - start < within and p.poll() is None:
+        time.sleep(0.001)
     p.send_signal(sig)
     _, err = p.communicate(timeout=60)
     return p.returncode, sorted(os.listdir(d)), err
 
 
 def test_a_signal_before_any_work_exits_cleanly(tmp):
-    # --modes 100: the modal solve alone takes about a second, so the signal lands before any output exists. Before
-    # the handlers were installed first, the default action killed the process (returncode -signal).
+    # The signal lands 0.1 s in (later if no handler is in place yet, at most 0.3 s), during the modal solve of
+    # --modes 100 (0.3 s or more), before any output exists. Before the handlers were installed first, there was none
+    # until after the solve and the default action killed the process (returncode -signal).
     for cmd, sig in ((["modes", "--modes", "100"], signal.SIGINT),
                      (["sweep", "--modes", "100", "--omega", "1:2:3"] + SMALL, signal.SIGTERM),
                      (["trace", "--modes", "100", "--omega", "1.5"] + SMALL, signal.SIGINT),
                      (["map", "--modes", "100", "--x", "omega:1:2:2", "--y", "contact.c:0:1e-6:2"] + SMALL,
                       signal.SIGTERM)):
-        rc, left, err = interrupted_early(tmp, cmd, sig, 0.3)
+        rc, left, err = interrupted_early(tmp, cmd, sig, 0.1, 0.3)
         assert rc == 128 + sig and left == [], (cmd, rc, left, err)
 
 
