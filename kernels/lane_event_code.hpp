@@ -543,8 +543,8 @@ VS_HD void complete_lane_step(const EventLane<T>& lv, const LaneState<T>& o, con
   for (int i = 0; i < n; ++i) xw[i * W] = end.x[i], vw[i * W] = end.v[i];
   propagate_tangents(b, end);
   const size_t nw = static_cast<size_t>(n) * W;
-  T* txw = b.tx_write(flip) + l;
-  T* tvw = b.tv_write(flip) + l;
+  T* txw = b.nt > 0 ? b.tx_write(flip) + l : nullptr; // no tangents: null, and null + l is undefined
+  T* tvw = b.nt > 0 ? b.tv_write(flip) + l : nullptr;
   for (int j = 0; j < b.nt; ++j)
     for (int i = 0; i < n; ++i) {
       txw[j * nw + i * W] = b.tx_scratch[static_cast<size_t>(j) * n + i];
@@ -604,8 +604,8 @@ VS_HD void handle_lane_step(const ModalView<T>& km, const LaneView<T>& b, const 
     end.x[i] = xw[i * W], end.v[i] = vw[i * W];
   }
   const size_t nw = static_cast<size_t>(n) * W;
-  const T* txr = b.tx_read(flip) + l;
-  const T* tvr = b.tv_read(flip) + l;
+  const T* txr = b.nt > 0 ? b.tx_read(flip) + l : nullptr; // no tangents: null, and null + l is undefined
+  const T* tvr = b.nt > 0 ? b.tv_read(flip) + l : nullptr;
   for (int j = 0; j < b.nt; ++j)
     for (int i = 0; i < n; ++i) {
       b.tx_scratch[static_cast<size_t>(j) * n + i] = txr[j * nw + i * W];
