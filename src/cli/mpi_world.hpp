@@ -54,8 +54,9 @@ private:
 
   std::vector<Ticket> plan_;
   size_t at_ = 0;
-  int64_t lanes_per_column_, elsewhere_ = 0;
-  bool keep_on_root_;
+  [[maybe_unused]] int64_t lanes_per_column_; // not read (clang: -Wunused-private-field)
+  int64_t elsewhere_ = 0;
+  [[maybe_unused]] bool keep_on_root_; // read by the MPI build only
   const std::atomic<bool>& stop_;
   int workers_left_;
 };
