@@ -8,6 +8,17 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang") # the kernels silence a g++ warning by a name clang does not know
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-unknown-warning-option>)
+endif()
+# Sanitizers for every C++ target (tools/test --sanitize: address,undefined); any undefined behaviour aborts the test.
+set(VIBROSWEEP_SANITIZE "" CACHE STRING "comma-separated -fsanitize list for every C++ target, e.g. address,undefined")
+if(VIBROSWEEP_SANITIZE)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=${VIBROSWEEP_SANITIZE}>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=all>
+                      $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>)
+  add_link_options(-fsanitize=${VIBROSWEEP_SANITIZE})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(xsimd REQUIRED)
@@ -91,32 +102,37 @@ if(EXISTS /usr/bin/python3)
   endif()
 endif()
 
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
-if(BENCH_SOURCES)
-  # The Odeint baseline reuses the tests' oracle integrator.
-  add_executable(vibrosweep_bench ${BENCH_SOURCES} tests/support/odeint_oracle.cpp)
-  target_include_directories(vibrosweep_bench PRIVATE tests)
-  # The machine-peak loop once per instruction set; bench/bench_peak.cpp picks among them at run time.
-  set_source_files_properties(bench/peak_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  set_source_files_properties(bench/peak_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
-  set_source_files_properties(bench/xsimd_exp_sincos_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  set_source_files_properties(bench/xsimd_exp_sincos_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
-  target_link_libraries(vibrosweep_bench PRIVATE vibrosweep_core benchmark::benchmark Boost::headers)
+# Benchmarks and study programs (tools/test --sanitize leaves them out).
+option(VIBROSWEEP_BENCH "build the benchmarks and the study programs" ON)
+if(VIBROSWEEP_BENCH)
+  file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  if(BENCH_SOURCES)
+    # The Odeint baseline reuses the tests' oracle integrator.
+    add_executable(vibrosweep_bench ${BENCH_SOURCES} tests/support/odeint_oracle.cpp)
+    target_include_directories(vibrosweep_bench PRIVATE tests)
+    # The machine-peak loop once per instruction set; bench/bench_peak.cpp picks among them at run time.
+    set_source_files_properties(bench/peak_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+    set_source_files_properties(bench/peak_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+    set_source_files_properties(bench/xsimd_exp_sincos_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+    set_source_files_properties(bench/xsimd_exp_sincos_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+    target_link_libraries(vibrosweep_bench PRIVATE vibrosweep_core benchmark::benchmark Boost::headers)
+  endif()
+
+  # "Where methods fail" studies (docs/performance.md): CSVs for tools/methods-fail; reuses the tests' odeint oracle
+  # and naive mode shapes.
+  add_executable(vibrosweep_failstudy bench/failstudy/methods_fail_study.cpp tests/support/odeint_oracle.cpp
+                 tests/support/naive_shapes.cpp)
+  target_include_directories(vibrosweep_failstudy PRIVATE tests)
+  target_link_libraries(vibrosweep_failstudy PRIVATE vibrosweep_core Boost::headers)
+  target_compile_definitions(vibrosweep_failstudy PRIVATE BOOST_BIND_GLOBAL_PLACEHOLDERS)
+
+  # The speed-accuracy study behind docs/perf/speed-accuracy.png (tools/speed-accuracy runs it).
+  file(GLOB TRADEOFF_SOURCES CONFIGURE_DEPENDS bench/tradeoff/*.cpp)
+  add_executable(vibrosweep_tradeoff ${TRADEOFF_SOURCES} bench/paper_workload.cpp tests/support/odeint_oracle.cpp)
+  target_include_directories(vibrosweep_tradeoff PRIVATE tests)
+  target_link_libraries(vibrosweep_tradeoff PRIVATE vibrosweep_core CLI11::CLI11 Boost::headers)
 endif()
 
-# "Where methods fail" studies (docs/performance.md): CSVs for tools/methods-fail; reuses the tests' odeint oracle
-# and naive mode shapes.
-add_executable(vibrosweep_failstudy bench/failstudy/methods_fail_study.cpp tests/support/odeint_oracle.cpp
-               tests/support/naive_shapes.cpp)
-target_include_directories(vibrosweep_failstudy PRIVATE tests)
-target_link_libraries(vibrosweep_failstudy PRIVATE vibrosweep_core Boost::headers)
-target_compile_definitions(vibrosweep_failstudy PRIVATE BOOST_BIND_GLOBAL_PLACEHOLDERS)
-
-# The speed-accuracy study behind docs/perf/speed-accuracy.png (tools/speed-accuracy runs it).
-file(GLOB TRADEOFF_SOURCES CONFIGURE_DEPENDS bench/tradeoff/*.cpp)
-add_executable(vibrosweep_tradeoff ${TRADEOFF_SOURCES} bench/paper_workload.cpp tests/support/odeint_oracle.cpp)
-target_include_directories(vibrosweep_tradeoff PRIVATE tests)
-target_link_libraries(vibrosweep_tradeoff PRIVATE vibrosweep_core CLI11::CLI11 Boost::headers)
 # tests/test_tradeoff.cpp checks the study's error measure and Pareto front.
 target_sources(vibrosweep_tests PRIVATE bench/tradeoff/lane_error.cpp bench/tradeoff/pareto.cpp)
 

@@ -25,6 +25,12 @@ SMALL = ["--transient", "2", "--record", "2"]
 SKIPPED = []
 
 
+def built_with(marker):
+    """Whether the CLI binary holds these bytes (a symbol or compiler note)."""
+    with open(CLI, "rb") as f:
+        return marker in f.read()
+
+
 def one_line(stderr):
     lines = [l for l in stderr.splitlines() if l.strip()]
     return len(lines) == 1
@@ -155,6 +161,10 @@ def test_sizes_over_the_limits_are_refused_at_input_time(tmp):
 def test_an_allocation_failure_is_one_line_not_an_abort(tmp):
     # --record 1e5 keeps 16 impacts per period per lane of a block: over 1 GB for two threads, more than the address
     # space allowed here. The std::bad_alloc inside the OpenMP region aborted the process (SIGABRT).
+    if built_with(b"__asan_init"):  # ASan reserves terabytes of shadow address space at start
+        SKIPPED.append("allocation failure under RLIMIT_AS: an ASan build cannot start under an address-space limit")
+        return
+
     def limit():
         resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
     out = os.path.join(tmp, "oom.h5")
@@ -211,7 +221,9 @@ def test_targets_agree_except_on_the_lanes_flagged_sensitive(tmp):
             continue
         assert r.returncode == 0, (t, r.stderr)
         notes[t] = [l for l in r.stderr.splitlines() if "may differ between instruction sets" in l]
-    if "avx512" in files:  # every dataset bit for bit; the attributes differ only where they name the target
+    if "avx512" in files and built_with(b"clang version"):  # the promise is the g++ build's (docs/reliability.md)
+        SKIPPED.append("AVX2 = AVX-512 bit for bit: a clang build (they differ there on sensitive lanes)")
+    elif "avx512" in files:  # every dataset bit for bit; the attributes differ only where they name the target
         diffs = h5same.compare(files["avx2"], files["avx512"], ["/provenance"], {"target", "identity"})
         assert not diffs, diffs[:5]
 
