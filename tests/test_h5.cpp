@@ -304,7 +304,7 @@ ModalModel hand_model() {
 
 // Writes m as another code would, following docs/modal-schema.md (no params_toml); omits the root attribute
 // or object named skip.
-void write_foreign(const std::string& path, const ModalModel& m, const std::string& skip = "") {
+void write_foreign(const std::string& path, const ModalModel& m, const std::string& skip = "", std::size_t g = 5) {
   H5Writer w(path);
   const auto attr = [&](const std::string& name, double v) {
     if (name != skip) w.set_double_attr("/", name, v);
@@ -320,8 +320,9 @@ void write_foreign(const std::string& path, const ModalModel& m, const std::stri
   attr("contact_k", m.k);
   attr("contact_c", m.c);
   attr("contact_d", 0.0);
-  const std::size_t g = 5;
-  vec("/x", {0, m.L / 4, m.L / 2, 3 * m.L / 4, m.L});
+  std::vector<double> x(g);
+  for (std::size_t i = 0; i < g; ++i) x[i] = m.L * static_cast<double>(i) / static_cast<double>(g - 1);
+  vec("/x", x);
   for (int s = 0; s < 2; ++s) {
     const std::string grp = "/state" + std::to_string(s);
     const StateModal& st = m.state[s];
@@ -387,6 +388,21 @@ TEST_F(H5Modal, RejectsAMissingObject) {
     EXPECT_NE(msg.find(path), std::string::npos) << msg;
     EXPECT_NE(msg.find(name.starts_with('/') ? name : "'" + name + "'"), std::string::npos) << msg;
   }
+}
+
+TEST_F(H5Modal, RejectsFilesOverTheLimits) {
+  const std::string path = file("m.h5");
+  write_foreign(path, hand_model(), "", 100001); // the grid's limit is 1e5 points
+  std::string msg = io_error([&] { read_modal_h5(path); });
+  EXPECT_NE(msg.find("/x: has 100001 points, more than the limit of 100000"), std::string::npos) << msg;
+  write_foreign(path, hand_model(), "", 100000);
+  EXPECT_EQ(read_modal_h5(path).modes, 3);
+
+  const std::string big = file("big.h5"); // 64 MiB + 1 byte (sparse): refused before HDF5 reads it
+  std::ofstream{big}.close();
+  std::filesystem::resize_file(big, (std::uintmax_t{64} << 20) + 1);
+  msg = io_error([&] { read_modal_h5(big); });
+  EXPECT_NE(msg.find(big + ": 67108865 bytes, more than the limit of 64 MiB"), std::string::npos) << msg;
 }
 
 TEST_F(H5Modal, RejectsInconsistentSizes) {

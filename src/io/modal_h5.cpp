@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +18,11 @@ namespace {
 
 // Relative tolerance of the schema's redundancy checks (omega_star, omega1_rad_s, the ends of x).
 constexpr double kRelTol = 1e-9;
+
+// Limits of a modal file read: its size (100 modes on vibrosweep's grid take 0.75 MB) and the points of its grid /x,
+// checked before anything is read (a small compressed dataset may declare any shape).
+constexpr std::uintmax_t kMaxModalBytes = std::uintmax_t{64} << 20;
+constexpr std::size_t kMaxGridPoints = 100000;
 
 // The group of contact state s: "/state0" or "/state1".
 std::string state_group(int s) {
@@ -83,6 +89,10 @@ public:
 
   // The sampling grid: at least two finite points, strictly ascending, within [0, L].
   std::size_t grid(double L) const {
+    const std::vector<std::size_t> shape = r_.shape("/x");
+    if (shape.size() == 1 && shape[0] > kMaxGridPoints)
+      throw error("/x", "has " + std::to_string(shape[0]) + " points, more than the limit of " +
+                            std::to_string(kMaxGridPoints));
     const std::vector<double> x = r_.read_vector<double>("/x");
     finite("/x", x);
     if (x.size() < 2) throw error("/x", "has " + std::to_string(x.size()) + " points, expected at least 2");
@@ -198,6 +208,10 @@ void write_modal_h5(const std::string& path, const ModeSet& ms, int grid_points,
 }
 
 ModalModel read_modal_h5(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxModalBytes)
+    throw IoError(path + ": " + std::to_string(bytes) + " bytes, more than the limit of 64 MiB for a modal file");
   const H5Reader r(path);
   const Validator v(r);
   const std::string schema = r.read_string_attr("/", "schema");
