@@ -19,6 +19,19 @@ if(VIBROSWEEP_SANITIZE)
                       $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>)
   add_link_options(-fsanitize=${VIBROSWEEP_SANITIZE})
 endif()
+# libFuzzer targets (tests/fuzz/fuzz.cmake): with clang and libFuzzer, every target gets its coverage instrumentation.
+include(CheckCXXSourceCompiles)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=fuzzer)
+  check_cxx_source_compiles("#include <cstddef>\n#include <cstdint>\nextern \"C\" int LLVMFuzzerTestOneInput(const uint8_t*, size_t) { return 0; }"
+                            VIBROSWEEP_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+endif()
+option(VIBROSWEEP_FUZZ "build the libFuzzer targets and their short runs in CTest (clang with libFuzzer)"
+       ${VIBROSWEEP_HAVE_LIBFUZZER})
+if(VIBROSWEEP_FUZZ)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=fuzzer-no-link>)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(xsimd REQUIRED)
@@ -137,3 +150,4 @@ endif()
 target_sources(vibrosweep_tests PRIVATE bench/tradeoff/lane_error.cpp bench/tradeoff/pareto.cpp)
 
 include(cmake/cuda_targets.cmake)
+include(tests/fuzz/fuzz.cmake)
