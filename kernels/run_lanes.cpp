@@ -100,7 +100,7 @@ int64_t run_typed(const ModalModel& model, const std::vector<LaneSpec>& lanes, c
   {
     kernel::LaneBlock<T> b;
     const bool reporter = report && omp_get_thread_num() == 0;
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(monotonic : dynamic, 1) // in block order: libomp's plain dynamic is nonmonotonic
     for (int blk = 0; blk < blocks; ++blk) {
       if ((stop && stop->load(std::memory_order_relaxed)) || failed.load(std::memory_order_relaxed)) continue;
       try {
