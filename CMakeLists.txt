@@ -18,6 +18,15 @@ if(VIBROSWEEP_SANITIZE)
                       $<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=all>
                       $<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>)
   add_link_options(-fsanitize=${VIBROSWEEP_SANITIZE})
+  # xsimd's SSE2 exp converts each lane to int64 through a scalar cast (std::copy), NaN lanes included (clang's UBSan:
+  # float-cast-overflow); the lane's result is NaN either way. Left out of every file that instantiates that copy.
+  set_property(SOURCE kernels/arch_sse2.cpp kernels/exp_sincos_sse2.cpp tests/test_exp_sincos.cpp
+               tests/test_batch_events.cpp tests/test_group_steps.cpp APPEND PROPERTY COMPILE_OPTIONS
+               -fno-sanitize=float-cast-overflow)
+endif()
+set(VS_PY_TIMEOUT 300) # the Python tests run the real program: several times slower under the sanitizers
+if(VIBROSWEEP_SANITIZE)
+  set(VS_PY_TIMEOUT 1200)
 endif()
 # libFuzzer targets (tests/fuzz/fuzz.cmake): with clang and libFuzzer, every target gets its coverage instrumentation.
 include(CheckCXXSourceCompiles)
@@ -86,21 +95,21 @@ gtest_discover_tests(vibrosweep_tests DISCOVERY_TIMEOUT 60)
 if(EXISTS /usr/bin/python3)
   add_test(NAME vsplot COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep> MPLBACKEND=Agg
            /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_vsplot.py)
-  set_tests_properties(vsplot PROPERTIES TIMEOUT 300)
+  set_tests_properties(vsplot PROPERTIES TIMEOUT ${VS_PY_TIMEOUT})
   # Runs of any size through the real program: kill and resume, slices and merge, refusals (h5py, numpy).
   add_test(NAME sweep_runs COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
            /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_sweep_runs.py)
-  set_tests_properties(sweep_runs PROPERTIES TIMEOUT 300)
+  set_tests_properties(sweep_runs PROPERTIES TIMEOUT ${VS_PY_TIMEOUT})
   # Full disk, early signals, sizes over the limits, allocation failure, parameter ranges (tests/python/test_hardening.py).
   add_test(NAME hardening COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
            /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_hardening.py)
-  set_tests_properties(hardening PROPERTIES TIMEOUT 300)
+  set_tests_properties(hardening PROPERTIES TIMEOUT ${VS_PY_TIMEOUT})
   find_program(VS_MPIRUN mpirun)
   if(VIBROSWEEP_MPI AND VS_MPIRUN)
     # mpirun -np 2 and -np 3 against the serial run, and a killed MPI run resumed (bit-identical files).
     add_test(NAME mpi_sweep COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
              /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_mpi_sweep.py)
-    set_tests_properties(mpi_sweep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    set_tests_properties(mpi_sweep PROPERTIES TIMEOUT ${VS_PY_TIMEOUT} RUN_SERIAL TRUE)
   endif()
   # xarray opens the real program's files with named dimensions (tests/python/test_xarray.py): only where Debian's
   # python3 has xarray and h5netcdf (tools/install-deps installs them).
@@ -109,7 +118,7 @@ if(EXISTS /usr/bin/python3)
   if(VS_NO_XARRAY EQUAL 0)
     add_test(NAME xarray COMMAND ${CMAKE_COMMAND} -E env VIBROSWEEP_CLI=$<TARGET_FILE:vibrosweep>
              /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/test_xarray.py -v)
-    set_tests_properties(xarray PROPERTIES TIMEOUT 300)
+    set_tests_properties(xarray PROPERTIES TIMEOUT ${VS_PY_TIMEOUT})
   else()
     message(STATUS "xarray test left out: /usr/bin/python3 cannot import xarray and h5netcdf")
   endif()
