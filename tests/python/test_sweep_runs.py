@@ -204,10 +204,17 @@ def test_resume_from_a_stopped_runs_file_when_its_parts_are_gone(tmp, ref):
     same(out, ref)
 
 
-def killed_run(out, after):
-    """Starts the job writing `out` and SIGKILLs it `after` seconds later."""
+def killed_run(out, after, until_a_part=False):
+    """Starts the job writing `out` and SIGKILLs it `after` seconds later (or, with until_a_part, once a part has
+    finished too: a sanitized build may finish none in `after`)."""
     p = subprocess.Popen([CLI] + JOB + ["--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     time.sleep(after)
+    start = time.monotonic()
+    while until_a_part and p.poll() is None and time.monotonic() - start < 120:
+        parts = os.listdir(out + ".parts") if os.path.isdir(out + ".parts") else []
+        if any(f.startswith("cols-") and ".partial-" not in f for f in parts):
+            break
+        time.sleep(0.05)
     p.kill()
     p.wait()
 
@@ -236,7 +243,7 @@ def test_damaged_files_in_the_parts_directory(tmp, ref):
 
 def test_a_snapshot_of_a_run_in_progress(tmp, ref):
     out = os.path.join(tmp, "snap.h5")
-    killed_run(out, 1.0)
+    killed_run(out, 1.0, until_a_part=True)
     snap = os.path.join(tmp, "snapshot.h5")
     r = run(["merge", out + ".parts", "--out", snap])
     assert r.returncode == 0, r.stderr
