@@ -3,10 +3,12 @@
 #include "cli/mpi_world.hpp"
 #include "cli/param_options.hpp"
 #include "cli/provenance.hpp"
+#include "cli/terminal.hpp"
 #include "io/h5file.hpp"
 #include "model/param_input.hpp"
 
 #include <iostream>
+#include <new>
 #include <vector>
 
 namespace {
@@ -44,6 +46,10 @@ int run_program(int argc, char** argv) {
     return report(e.what(), 2, false);
   } catch (const vs::cli::UsageError& e) {
     return report(e.what(), 2, true);
+  } catch (const std::bad_alloc&) { // the limits keep inputs inside memory; this is a machine with less than that
+    return report("out of memory: the run needs more memory than this process can get (lower the lanes per part "
+                  "with --part-lanes, --record or --threads)",
+                  1, false);
   } catch (const std::exception& e) {
     return report((std::string("error: ") + e.what()).c_str(), 1, false);
   }
@@ -53,7 +59,9 @@ int run_program(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  vs::cli::install_stop_handlers(); // first: a signal at any later moment stops the run cleanly (exit 128 + signal)
   vs::cli::start_world(argc, argv);
+  vs::cli::install_stop_handlers(); // again, in case MPI_Init replaced them
   const int code = run_program(argc, argv);
   vs::cli::end_world();
   return code;

@@ -50,16 +50,17 @@ Command add_map_command(CLI::App& app) {
             const MapRunInfo& info = map.info;
             const SweepSpec& spec = map.spec;
             const size_t nx = info.x.size(), ny = info.y.size();
-            // Rows' modes, solved once per row a rank computes (structural keys only).
-            std::vector<std::optional<SweepJob>> jobs(ny);
+            // The job of the row being computed (for a structural key with its own modes); rows are dealt in order,
+            // so one is kept at a time: memory does not grow with the rows.
+            std::optional<SweepJob> job;
+            int64_t job_row = -1;
             auto job_of = [&](int64_t r) -> const SweepJob& {
-              if (!jobs[r]) jobs[r] = map.row(static_cast<size_t>(r));
-              return *jobs[r];
+              if (job_row != r) job = map.row(static_cast<size_t>(r)), job_row = r;
+              return *job;
             };
             const SweepJob row_shape = map.row_job(0, map.src.model); // the rows' kernel and grid: their parts
             if (world().rank != 0) { // an MPI worker: the cells rank 0 deals, into its parts directory
               if (const int status = share_status(0); status != 0) return status;
-              install_stop_handlers();
               PartRequester source(1);
               double busy = 0;
               while (const std::optional<Ticket> t = source.next_ticket()) {
@@ -70,6 +71,10 @@ Command add_map_command(CLI::App& app) {
               }
               gather_on_root(busy);
               return stop_requested().load() ? 128 + stop_signal() : 0;
+            }
+            if (stop_requested().load()) { // stopped before any work: nothing written
+              share_status(128 + stop_signal());
+              return 128 + stop_signal();
             }
             std::unique_ptr<MapPartsDir> dir;
             try {
@@ -87,7 +92,6 @@ Command add_map_command(CLI::App& app) {
                 plan.push_back({static_cast<int64_t>(r), c});
                 done -= c.width();
               }
-            install_stop_handlers();
             ProgressBar bar(opt->quiet, spec.kernel.transient + spec.kernel.record, "lane-periods");
             const auto t0 = std::chrono::steady_clock::now();
             auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };

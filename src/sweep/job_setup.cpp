@@ -86,7 +86,10 @@ struct Axis {
 const char* const kMapKeys[] = {"contact.k", "contact.kstar",    "damping.xi1",     "contact.a",
                                 "beam1.h",   "excitation.accel", "excitation.disp", "contact.c"};
 
-Axis parse_axis(const std::string& text, const char* option, const char* expect_key) {
+// Largest --y COUNT: each row is at least one part file, and for a structural key a modal solve.
+constexpr double kMaxMapRows = 1e5;
+
+Axis parse_axis(const std::string& text, const char* option, const char* expect_key, double max_count) {
   const auto colon = text.find(':');
   if (colon == std::string::npos)
     throw UsageError(std::string(option) + " = '" + text + "': expected KEY:MIN:MAX:COUNT");
@@ -103,9 +106,9 @@ Axis parse_axis(const std::string& text, const char* option, const char* expect_
                        "excitation.accel, excitation.disp, contact.c");
   }
   try {
-    a.values = parse_omega_grid(text.substr(colon + 1));
+    a.values = parse_omega_grid(text.substr(colon + 1), option, max_count);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string(option) + ": " + e.what());
+    throw UsageError(e.what());
   }
   a.structural = a.key == "contact.k" || a.key == "contact.kstar" || a.key == "contact.a" || a.key == "beam1.h";
   return a;
@@ -156,6 +159,11 @@ bool prepare_sweep(const ParamInput& params, const RunInput& run, SweepInput o, 
     throw UsageError("--precision auto: not with --continuation (each step starts from the previous one)");
   const Chain chain = parse_chain(o.chain);
   const std::vector<double> chain_values = chain.values.empty() ? std::vector<double>{0} : chain.values;
+  if (const double lanes = static_cast<double>(spec.omega_star.size()) * o.starts * chain_values.size();
+      lanes > kMaxRunLanes)
+    throw UsageError("frequencies x --starts x --chain values = " + std::to_string(spec.omega_star.size()) + " x " +
+                     std::to_string(o.starts) + " x " + std::to_string(chain_values.size()) + " = " +
+                     count_text(lanes) + " lanes: must be at most " + count_text(kMaxRunLanes));
   job.slice = parse_slice(o.lanes, static_cast<int64_t>(spec.omega_star.size()));
   if (job.auto_precision && !o.lanes.empty() &&
       (job.slice.first % 64 != 0 ||
@@ -233,8 +241,11 @@ MapJob prepare_map(const ParamInput& params, const RunInput& run, const std::str
   MapJob m;
   const Params p = params.load();
   m.spec = run.spec();
-  const Axis x = parse_axis(x_text, "--x", "omega");
-  const Axis y = parse_axis(y_text, "--y", nullptr);
+  const Axis x = parse_axis(x_text, "--x", "omega", kMaxRunLanes);
+  const Axis y = parse_axis(y_text, "--y", nullptr, kMaxMapRows);
+  if (static_cast<double>(x.values.size()) * static_cast<double>(y.values.size()) > kMaxRunLanes)
+    throw UsageError("--x NX x --y NY = " + std::to_string(x.values.size()) + " x " + std::to_string(y.values.size()) +
+                     " cells: must be at most " + count_text(kMaxRunLanes));
   for (double w : x.values) check_omega(w, "--x");
   m.analysis.pmax = pmax;
   if (pmax < 1 || pmax > 1024) throw UsageError("--pmax = " + std::to_string(pmax) + ": must be in [1, 1024]");
