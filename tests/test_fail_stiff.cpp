@@ -34,6 +34,19 @@ ModalModel model_at(double k) {
   return solve_modes(p).modal();
 }
 
+// Three lanes across the band whose contacts repeat every period or two (the switch-map tests).
+std::vector<LaneSpec> switch_map_lanes() {
+  return {LaneSpec{.omega_star = 1.3}, LaneSpec{.omega_star = 1.9}, LaneSpec{.omega_star = 2.7}};
+}
+
+// `record` periods from rest, all recorded.
+KernelConfig from_rest(int record) {
+  KernelConfig cfg;
+  cfg.transient = 0;
+  cfg.record = record;
+  return cfg;
+}
+
 // Largest impulse of a contact list.
 double largest_impulse(const std::vector<ImpactRecord>& r) {
   double scale = 0;
@@ -166,11 +179,8 @@ TEST(FailStiff, TheGapConsistentMapGainsEnergyThePlainMapDoesNot) {
   // gap-consistent correction) gains energy every few contacts: odeint, integrating the switched equations with it,
   // reaches impulses far beyond N = 16's. The plain map T01 / T10 of the model does not: the kernel's N = 8 lanes stay
   // ok, their impulses below twice N = 16's, and odeint with the plain map agrees with them.
-  const std::vector<LaneSpec> lanes = {LaneSpec{.omega_star = 1.3}, LaneSpec{.omega_star = 1.9},
-                                       LaneSpec{.omega_star = 2.7}};
-  KernelConfig cfg;
-  cfg.transient = 0;
-  cfg.record = 80;
+  const std::vector<LaneSpec> lanes = switch_map_lanes();
+  const KernelConfig cfg = from_rest(80);
   Params p = paper2007();
   p.contact.k = 1e10;
   p.modes = 16;
@@ -205,11 +215,8 @@ TEST(FailStiff, SwitchMapsThatGainEnergyAreFlagged) {
   // Switch maps scaled to gain energy (T01 x 1.25, an independent construction of the runaway a too-short modal
   // basis can give): every touching lane's state grows without bound, and the kernel flags it (kLaneDiverged) within
   // the run instead of recording overflowing numbers.
-  const std::vector<LaneSpec> lanes = {LaneSpec{.omega_star = 1.3}, LaneSpec{.omega_star = 1.9},
-                                       LaneSpec{.omega_star = 2.7}};
-  KernelConfig cfg;
-  cfg.transient = 0;
-  cfg.record = 80;
+  const std::vector<LaneSpec> lanes = switch_map_lanes();
+  const KernelConfig cfg = from_rest(80);
   ModalModel gaining = model_at(paper2007().contact.k);
   gaining.T01 *= 1.25;
   LaneResults bad;
