@@ -229,6 +229,20 @@ class SweepResult:
         self._r.to_hdf5(str(path), compress)
 
 
+def _interruptible(call, result_type, progress, unit):
+    """Runs call(progress callback) under a progress bar counting `unit`s; the result_type of its core result, or
+    Interrupted carrying it when the call was stopped."""
+    bar = _Progress(progress, unit)
+    try:
+        core = call(bar.callback)
+    finally:
+        bar.close()
+    result = result_type(core)
+    if core.interrupted:
+        raise Interrupted(result)
+    return result
+
+
 def sweep(params=None, omega=None, *, transient=100, record=50, precision="double", target="best", threads=0,
           steps_per_period=32, modal=None, all_modes=False, modes=None, analyze=False, pmax=64, period_tol=1e-6,
           starts=1, seed=1, spread=3.0, continuation=None, chain=None, lanes=None, modes_tol=None, modes_max=None,
@@ -248,15 +262,7 @@ def sweep(params=None, omega=None, *, transient=100, record=50, precision="doubl
               steps_per_period=steps_per_period, modal=None if modal is None else str(modal), all_modes=all_modes,
               modes=modes, analyze=analyze, pmax=pmax, period_tol=period_tol, starts=starts, seed=seed, spread=spread,
               continuation=continuation, chain=chain, lanes=lanes, backend=backend, **given)
-    bar = _Progress(progress, "lane")
-    try:
-        core = _core._sweep(_params(params), omega, kw, bar.callback)
-    finally:
-        bar.close()
-    result = SweepResult(core)
-    if core.interrupted:
-        raise Interrupted(result)
-    return result
+    return _interruptible(lambda cb: _core._sweep(_params(params), omega, kw, cb), SweepResult, progress, "lane")
 
 
 class TraceResult:
@@ -315,12 +321,4 @@ def map(params=None, x=None, y=None, *, transient=100, record=50, pmax=64, preci
     kw = dict(transient=transient, record=record, pmax=pmax, precision=precision, target=target, threads=threads,
               steps_per_period=steps_per_period, modal=None if modal is None else str(modal), all_modes=all_modes,
               modes=modes)
-    bar = _Progress(progress, "cell")
-    try:
-        core = _core._map(_params(params), x, y, kw, bar.callback)
-    finally:
-        bar.close()
-    result = MapResult(core)
-    if core.interrupted:
-        raise Interrupted(result)
-    return result
+    return _interruptible(lambda cb: _core._map(_params(params), x, y, kw, cb), MapResult, progress, "cell")
