@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -93,7 +94,7 @@ public:
       if (n >= o_.converged) break;
       const ModalModel& m = paper_model(n);
       Job j = job("modes", std::to_string(n), best, cfg_, n);
-      j.run = kernel_run(m, lanes_, settle(m, lanes_, o_.settle, Precision::Double, Target::Best), cfg_,
+      j.run = kernel_run(m, lanes_, settled(n), cfg_,
                          Precision::Double, Target::Best, o_.reps);
       j.ref = &converged_.impacts;
       j.pairing.period = &period_conv_;
@@ -108,7 +109,7 @@ public:
       if (n >= o_.converged) break;
       const ModalModel& m = paper_model(n);
       Job plain = job("map_plain", std::to_string(n), best, cfg_, n);
-      plain.run = kernel_run(m, lanes_, settle(m, lanes_, o_.settle, Precision::Double, Target::Best), cfg_,
+      plain.run = kernel_run(m, lanes_, settled(n), cfg_,
                              Precision::Double, Target::Best, 1);
       plain.ref = &converged_.impacts;
       plain.lanes = &odeint_lanes_;
@@ -198,6 +199,14 @@ private:
     if (used_.empty()) throw std::runtime_error("no lane is periodic with contacts: no pointwise reference");
   }
 
+  // Every lane settled in double at N modes, computed once per N.
+  const std::vector<LaneStart>& settled(int n) {
+    auto it = settled_.find(n);
+    if (it == settled_.end())
+      it = settled_.emplace(n, settle(paper_model(n), lanes_, o_.settle, Precision::Double, Target::Best)).first;
+    return it->second;
+  }
+
   // A point's CSV fields before measurement, compared with the long double reference on the used lanes.
   Job job(const std::string& knob, const std::string& setting, const std::string& precision, const KernelConfig& c,
           int n) const {
@@ -245,6 +254,7 @@ private:
   std::vector<int32_t> period_conv_; ///< response period per lane at the converged N
   Outcome ref_, ref48_, converged_;
   std::vector<int> used_, odeint_lanes_;
+  std::map<int, std::vector<LaneStart>> settled_; ///< double settled states per N (the modes and switch-map knobs)
 };
 
 } // namespace
